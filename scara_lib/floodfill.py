@@ -1,0 +1,555 @@
+"""Flood fill path planning on grids of any dimension (the paper's modified flood fill).
+
+Two input forms share one breadth-first core (:func:`_bfs_levels`):
+
+* :func:`flood_fill` -- obstacles stored *in* the cells (the paper's Figs. 3-6 and 13):
+  a matrix with 0 free, -1 obstacle, -2 robot, -3 destination.  The robot may cover
+  several cells (its *footprint*); the fill moves one reference cell and checks the
+  whole footprint for collisions (pseudocode Steps 1-5).
+* :func:`wall_flood_fill` -- the classic micromouse fill of Fig. 1: a point robot,
+  obstacles on the *walls* between cells.
+
+The fill is level by level: iteration ``k`` takes the cells reached at step ``k - 1``
+(this level) and finds the unvisited cells next to them (next level), all at once with
+numpy on flat indices of a padded grid.  The collision test "is every footprint cell
+inside the matrix and not -1" is evaluated for every cell in one pass (a dilation of
+the obstacle mask by the footprint) before the fill starts.
+
+Examples
+--------
+>>> import numpy as np
+>>> world = np.array([[-2,  0,  0],
+...                   [-1, -1,  0],
+...                   [-3,  0,  0]])
+>>> res = flood_fill(world)
+>>> res.reached, res.iterations
+(True, 6)
+>>> res.values
+array([[-2,  1,  2],
+       [-1, -1,  3],
+       [-3,  5,  4]])
+>>> res.path.tolist()
+[[0, 0], [0, 1], [0, 2], [1, 2], [2, 2], [2, 1], [2, 0]]
+"""
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass, field
+from typing import Sequence
+
+import numpy as np
+
+__all__ = ["FREE", "OBSTACLE", "ROBOT", "DESTINATION", "FloodFillResult", "WallMaze",
+           "flood_fill", "wall_flood_fill", "neighbour_offsets", "markable_mask"]
+
+#: the paper's cell encoding
+FREE, OBSTACLE, ROBOT, DESTINATION = 0, -1, -2, -3
+_CODES = (FREE, OBSTACLE, ROBOT, DESTINATION)
+
+
+# ---------------------------------------------------------------------------- result
+@dataclass(frozen=True)
+class FloodFillResult:
+    """Outcome of a flood fill; arrays are read-only.
+
+    Attributes
+    ----------
+    values : ndarray of int, shape ``world.shape``
+        The filled matrix: the reference cell -2, the robot's other cells eliminated
+        (Fig. 4), cells reached at step ``k`` hold ``k``, -1 and -3 cells unchanged,
+        0 where the reference never went.
+    reached : bool
+        Whether the destination was reached (Step 3).
+    iterations : int or None
+        The step at which the destination was reached; ``None`` if it was not.
+    path : ndarray of int, shape (N, ndim)
+        Reference cells from the start to the destination (Step 5), ``N = iterations + 1``;
+        shape ``(0, ndim)`` when the destination was not reached.
+    frontiers : tuple of ndarray, each shape (n_k, ndim)
+        Cells reached at each step, ``frontiers[0]`` is the start; row-major order.
+        Destination cells reached by the reference are included (their value stays -3).
+    footprint : ndarray of int, shape (m, ndim)
+        Offsets of the robot's cells from the reference (always contains the zero offset).
+    reference : tuple of int
+        The start cell of the reference.
+    connectivity : int
+        Neighbourhood used (1 = face neighbours).
+    initial : ndarray of int, shape ``world.shape``
+        The matrix before filling, with the robot eliminated but the reference (Fig. 4).
+    stopped : bool
+        True when ``max_iterations`` ended the fill before the destination was reached.
+    """
+
+    values: np.ndarray
+    reached: bool
+    iterations: int | None
+    path: np.ndarray
+    frontiers: tuple
+    footprint: np.ndarray
+    reference: tuple
+    connectivity: int
+    initial: np.ndarray
+    stopped: bool = False
+
+    @property
+    def n_reached(self) -> int:
+        """Number of cells the reference reached, the start included."""
+        return int(sum(len(f) for f in self.frontiers))
+
+    @property
+    def n_steps(self) -> int:
+        """Number of iterations that were run (``len(frontiers) - 1``)."""
+        return len(self.frontiers) - 1
+
+    def n_reached_after(self, k: int) -> int:
+        """Number of cells reached after ``k`` iterations, the start included."""
+        return int(sum(len(f) for f in self.frontiers[: max(k, 0) + 1]))
+
+    def values_after(self, k: int) -> np.ndarray:
+        """The matrix after ``k`` iterations (a new, writable array).
+
+        ``values_after(0)`` is :attr:`initial`; ``k`` beyond the last iteration gives
+        :attr:`values`.
+        """
+        v = self.initial.copy()
+        dest = v == DESTINATION
+        for step, cells in enumerate(self.frontiers[1: max(k, 0) + 1], start=1):
+            v[tuple(cells.T)] = step
+        v[dest] = DESTINATION  # -3 cells keep -3 even when the reference stands on them
+        return v
+
+    def distances(self, k: int | None = None) -> np.ndarray:
+        """Step count of every reached cell (start 0, destination cells too), -1 elsewhere.
+
+        This is the micromouse view of Fig. 1b, where the start holds 0.
+        """
+        d = np.full(self.initial.shape, -1, dtype=np.int64)
+        last = len(self.frontiers) if k is None else max(k, 0) + 1
+        for step, cells in enumerate(self.frontiers[:last]):
+            d[tuple(cells.T)] = step
+        return d
+
+
+# ---------------------------------------------------------------------- small helpers
+def neighbour_offsets(ndim: int, connectivity: int = 1) -> np.ndarray:
+    """Moves of the reference: offsets with 1 .. ``connectivity`` nonzero components.
+
+    Returns
+    -------
+    ndarray of int, shape (m, ndim)
+        In lexicographic order; ``m`` is 4 / 8 in 2-D and 6 / 18 / 26 in 3-D.
+
+    Examples
+    --------
+    >>> neighbour_offsets(2).tolist()
+    [[-1, 0], [0, -1], [0, 1], [1, 0]]
+    >>> len(neighbour_offsets(3, 3))
+    26
+    """
+    offs = [o for o in itertools.product((-1, 0, 1), repeat=ndim)
+            if 0 < sum(x != 0 for x in o) <= connectivity]
+    return np.array(offs, dtype=np.intp).reshape(-1, ndim)
+
+
+def _shifted_any(mask: np.ndarray, offsets: np.ndarray, outside: bool) -> np.ndarray:
+    """``out[p] = any(mask[p + o] for o in offsets)``, ``outside`` beyond the edges.
+
+    One vectorised pass per offset (a binary dilation by the reflected footprint); the
+    padding makes a footprint that leaves the matrix count as ``outside``.
+    """
+    lo = np.maximum(-offsets.min(axis=0), 0)
+    hi = np.maximum(offsets.max(axis=0), 0)
+    padded = np.pad(mask, list(zip(lo, hi)), constant_values=outside)
+    out = np.zeros(mask.shape, dtype=bool)
+    for o in offsets:
+        start = lo + o
+        out |= padded[tuple(slice(s, s + n) for s, n in zip(start, mask.shape))]
+    return out
+
+
+def markable_mask(world: np.ndarray, footprint: np.ndarray) -> np.ndarray:
+    """Cells where the reference may stand: every footprint cell inside and not -1.
+
+    Parameters
+    ----------
+    world : ndarray of int
+        Matrix in the paper's encoding.
+    footprint : ndarray of int, shape (m, ndim)
+        Offsets of the robot's cells from the reference.
+
+    Returns
+    -------
+    ndarray of bool, shape ``world.shape``
+
+    Examples
+    --------
+    >>> w = np.array([[0, 0, -1], [0, 0, 0]])
+    >>> markable_mask(w, np.array([[0, 0], [0, 1]])).astype(int)
+    array([[1, 0, 0],
+           [1, 1, 0]])
+    """
+    return ~_shifted_any(np.asarray(world) == OBSTACLE, np.asarray(footprint), True)
+
+
+def _check_world(world) -> np.ndarray:
+    arr = np.asarray(world)
+    if arr.dtype == bool or not np.issubdtype(arr.dtype, np.integer):
+        raise ValueError(f"world must be an integer array, got dtype {arr.dtype}")
+    if arr.ndim == 0 or arr.size == 0:
+        raise ValueError(f"world is empty (shape {arr.shape})")
+    bad = np.setdiff1d(np.unique(arr), _CODES)
+    if bad.size:
+        shown = ", ".join(str(int(b)) for b in bad[:5])
+        raise ValueError(
+            f"world has values outside {{0, -1, -2, -3}}: {shown} "
+            "(step values are outputs of the fill, not inputs)")
+    return arr
+
+
+def _check_connectivity(connectivity, ndim: int) -> int:
+    if (isinstance(connectivity, bool) or not isinstance(connectivity, (int, np.integer))
+            or not 1 <= connectivity <= ndim):
+        raise ValueError(f"connectivity must be an integer in 1..{ndim} for a {ndim}-D "
+                         f"world, got {connectivity!r}")
+    return int(connectivity)
+
+
+def _check_max_iterations(max_iterations):
+    if max_iterations is None:
+        return None
+    if (isinstance(max_iterations, bool) or not isinstance(max_iterations, (int, np.integer))
+            or max_iterations < 0):
+        raise ValueError(f"max_iterations must be None or an integer >= 0, got {max_iterations!r}")
+    return int(max_iterations)
+
+
+def _as_cell(cell, shape, what: str) -> tuple:
+    try:
+        t = tuple(int(c) for c in cell)
+        if any(int(c) != c for c in cell):
+            raise TypeError
+    except (TypeError, ValueError):
+        raise ValueError(f"{what} must be a sequence of {len(shape)} integers, got {cell!r}") from None
+    if len(t) != len(shape):
+        raise ValueError(f"{what} {t} must have {len(shape)} coordinates")
+    if not all(0 <= c < n for c, n in zip(t, shape)):
+        raise ValueError(f"{what} {t} is outside the matrix of shape {tuple(shape)}")
+    return t
+
+
+# ------------------------------------------------------------------------- BFS core
+def _bfs_levels(allowed, start, goal, steps, open_moves=None, max_iterations=None):
+    """Level-by-level BFS on a padded flat grid (the work behind both public fills).
+
+    Parameters
+    ----------
+    allowed : ndarray of bool, shape (P,)
+        Cells the reference may occupy; the one-cell border of the padding is False,
+        so ``index + step`` never wraps around a row.
+    start : int
+        Flat index of the start.
+    goal : ndarray of bool, shape (P,)
+        Cells at which the destination counts as reached.
+    steps : ndarray of int, shape (m,)
+        Flat offsets of the moves.
+    open_moves : ndarray of bool, shape (m, P), optional
+        ``open_moves[j, i]``: the move ``steps[j]`` out of cell ``i`` is not blocked by a
+        wall.  None: only ``allowed`` matters.
+    max_iterations : int, optional
+
+    Returns
+    -------
+    levels : list of ndarray of int
+        Sorted flat indices reached at each step; ``levels[0] == [start]``.
+    reached : bool
+    stopped : bool
+        True when ``max_iterations`` ended the fill.
+    """
+    visited = ~allowed  # blocked cells count as visited: never entered
+    visited[start] = True
+    this_level = np.array([start], dtype=np.intp)
+    levels = [this_level]
+    reached = bool(goal[start])
+    while not reached:
+        if max_iterations is not None and len(levels) > max_iterations:
+            return levels, False, True
+        # Step 3: one move in every direction from every cell of this level at once
+        cand = this_level[:, None] + steps
+        if open_moves is not None:
+            cand = cand[open_moves[:, this_level].T]
+        cand = cand.ravel()
+        cand = cand[~visited[cand]]
+        if cand.size == 0:  # Step 2: no cell carries the step value -> unreachable
+            break
+        next_level = np.unique(cand)  # several parents may find the same cell
+        visited[next_level] = True
+        levels.append(next_level)
+        # the whole level is marked before stopping, so values do not depend on scan order
+        reached = bool(goal[next_level].any())
+        this_level = next_level
+    return levels, reached, False
+
+
+def _backtrack(levels, goal, steps, open_moves, size):
+    """Step 5: from a destination cell of the last level down through ``k - 1, k - 2, ...``.
+
+    The end is the first (row-major) cell of the last level that reaches the destination;
+    at each step the first neighbour, in :func:`neighbour_offsets` order, one step
+    closer to the start is taken.  Moves are symmetric, so the backward move ``-s``
+    into a cell is open exactly when the forward move out of it is.
+    """
+    dist = np.full(size, -1, dtype=np.intp)
+    for k, lev in enumerate(levels):
+        dist[lev] = k
+    last = levels[-1]
+    cell = int(last[np.flatnonzero(goal[last])[0]])
+    path = [cell]
+    for k in range(len(levels) - 1, 0, -1):
+        prev = cell + steps
+        ok = dist[prev] == k - 1
+        if open_moves is not None:
+            ok &= open_moves[:, cell]
+        cell = int(prev[np.flatnonzero(ok)[0]])
+        path.append(cell)
+    return path[::-1]
+
+
+def _run(initial, allowed, goal, reference, footprint, connectivity, max_iterations,
+         walls_open=None):
+    """Pad, call the BFS core, and unpack flat indices into a :class:`FloodFillResult`."""
+    shape = initial.shape
+    ndim = initial.ndim
+    pshape = tuple(n + 2 for n in shape)
+    # one-cell border of blocked cells: flat neighbours never wrap around an edge
+    inner = tuple(slice(1, -1) for _ in shape)
+    allowed_p = np.zeros(pshape, dtype=bool)
+    allowed_p[inner] = allowed
+    goal_p = np.zeros(pshape, dtype=bool)
+    goal_p[inner] = goal
+    offsets = neighbour_offsets(ndim, connectivity)
+    strides = np.array([int(np.prod(pshape[d + 1:])) for d in range(ndim)], dtype=np.intp)
+    steps = offsets @ strides
+    open_moves = None
+    if walls_open is not None:
+        open_moves = np.zeros((len(steps),) + pshape, dtype=bool)
+        open_moves[(slice(None),) + inner] = walls_open
+        open_moves = open_moves.reshape(len(steps), -1)
+    start = int(np.dot(np.add(reference, 1), strides))
+
+    levels, reached, stopped = _bfs_levels(allowed_p.ravel(), start, goal_p.ravel(), steps,
+                                           open_moves, max_iterations)
+
+    def unpad(flat):
+        return (np.stack(np.unravel_index(flat, pshape), axis=-1) - 1).astype(np.intp)
+
+    frontiers = tuple(unpad(lev) for lev in levels)
+    values = initial.copy()
+    if len(levels) > 1:
+        cells = np.concatenate(frontiers[1:])
+        ks = np.repeat(np.arange(1, len(levels)), [len(lev) for lev in levels[1:]])
+        values[tuple(cells.T)] = ks
+    values[initial == DESTINATION] = DESTINATION
+    if reached:
+        path = unpad(np.array(_backtrack(levels, goal_p.ravel(), steps, open_moves,
+                                         allowed_p.size), dtype=np.intp))
+    else:
+        path = np.zeros((0, ndim), dtype=np.intp)
+    for a in (values, path, footprint, initial, *frontiers):
+        a.setflags(write=False)
+    return FloodFillResult(values=values, reached=reached,
+                           iterations=len(levels) - 1 if reached else None, path=path,
+                           frontiers=frontiers, footprint=footprint, reference=reference,
+                           connectivity=connectivity, initial=initial, stopped=stopped)
+
+
+# ------------------------------------------------------------------- public functions
+def flood_fill(world, *, reference=None, connectivity=1, max_iterations=None) -> FloodFillResult:
+    """Modified flood fill of the paper (Steps 1-5) for a robot of any footprint.
+
+    Parameters
+    ----------
+    world : array_like of int, any shape (2-D or 3-D in practice)
+        The paper's encoding: 0 free, -1 obstacle, -2 robot, -3 destination.
+        Never modified.
+    reference : sequence of int, optional
+        The -2 cell the fill moves (Fig. 4).  Default: the first -2 cell in row-major
+        order.  All -2 cells form the robot; their offsets from the reference are its
+        footprint.  A single -2 cell is a point robot (classic flood fill).
+    connectivity : int, default 1
+        Moves to neighbours with up to ``connectivity`` nonzero offset components:
+        1 = faces (4 in 2-D, 6 in 3-D), ``world.ndim`` = full (8 / 26).  Only the cell
+        moved to is checked for collisions, as in the paper's discrete model.
+    max_iterations : int, optional
+        Stop after this many iterations (e.g. 2 for Fig. 13).
+
+    Returns
+    -------
+    FloodFillResult
+        ``values`` is the filled matrix; ``iterations`` the step at which the
+        destination was reached (``None`` if unreachable); ``path`` the reference cells
+        from start to destination, shape ``(iterations + 1, ndim)``.
+
+    Raises
+    ------
+    ValueError
+        No -2 or no -3 cell, values outside {0, -1, -2, -3}, a non-integer or empty
+        array, a ``reference`` that is not a -2 cell, ``connectivity`` not in 1..ndim.
+
+    Notes
+    -----
+    A cell is *markable* when, with the reference on it, every footprint cell lies
+    inside the matrix and on no -1 cell (Step 3).  The destination is reached when the
+    reference stands on a -3 cell or a footprint cell overlaps one, without collision.
+    The iteration in which that happens is completed before stopping (Step 3 "the
+    iterations must be eliminated"), so ``values`` do not depend on the scan order.
+    An unreachable destination is not an error: ``reached`` is False.
+
+    Examples
+    --------
+    A 2-cell robot (its reference on the left) must stay clear of the -1 above:
+
+    >>> import numpy as np
+    >>> world = np.array([[ 0, -1,  0,  0],
+    ...                   [-2, -2,  0, -3]])
+    >>> res = flood_fill(world)
+    >>> res.values
+    array([[ 1, -1,  0,  0],
+           [-2,  1,  2, -3]])
+    >>> res.iterations, res.footprint.tolist()
+    (2, [[0, 0], [0, 1]])
+    """
+    arr = _check_world(world)
+    connectivity = _check_connectivity(connectivity, arr.ndim)
+    max_iterations = _check_max_iterations(max_iterations)
+    robot = np.argwhere(arr == ROBOT)  # row-major order
+    if len(robot) == 0:
+        raise ValueError("world has no robot cell (-2)")
+    if not (arr == DESTINATION).any():
+        raise ValueError("world has no destination cell (-3)")
+    if reference is None:
+        ref = tuple(int(c) for c in robot[0])
+    else:
+        ref = _as_cell(reference, arr.shape, "reference")
+        if arr[ref] != ROBOT:
+            raise ValueError(f"reference {ref} is not a robot cell (-2): it holds {int(arr[ref])}")
+    footprint = (robot - np.array(ref)).astype(np.intp)
+    # Fig. 4: all -2 cells are eliminated except the reference
+    initial = arr.astype(np.int64, copy=True)
+    initial[arr == ROBOT] = FREE
+    initial[ref] = ROBOT
+    allowed = markable_mask(arr, footprint)
+    touching = _shifted_any(arr == DESTINATION, footprint, False)
+    return _run(initial, allowed, allowed & touching, ref, footprint, connectivity,
+                max_iterations)
+
+
+@dataclass(frozen=True)
+class WallMaze:
+    """A micromouse maze: walls on cell edges (Fig. 1a), a point robot.
+
+    Attributes
+    ----------
+    shape : tuple (R, C)
+    start : tuple (r, c)
+    goal : ndarray of int, shape (n, 2)
+        Destination cells (a micromouse goal is often the 2 x 2 centre).
+    walls_h : ndarray of bool, shape (R - 1, C)
+        ``walls_h[r, c]`` blocks the move between ``(r, c)`` and ``(r + 1, c)``.
+    walls_v : ndarray of bool, shape (R, C - 1)
+        ``walls_v[r, c]`` blocks the move between ``(r, c)`` and ``(r, c + 1)``.
+    name : str
+    """
+
+    shape: tuple
+    start: tuple
+    goal: np.ndarray
+    walls_h: np.ndarray
+    walls_v: np.ndarray
+    name: str = field(default="")
+
+    def flood_fill(self, *, max_iterations=None) -> FloodFillResult:
+        """:func:`wall_flood_fill` on this maze."""
+        return wall_flood_fill(self.shape, self.start, self.goal, walls_h=self.walls_h,
+                               walls_v=self.walls_v, max_iterations=max_iterations)
+
+
+def _check_walls(walls, expected, what):
+    if walls is None:
+        return np.zeros(expected, dtype=bool)
+    w = np.asarray(walls)
+    if w.shape != expected:
+        raise ValueError(f"{what} must have shape {expected}, got {w.shape}")
+    if w.dtype != bool and not np.isin(w, (0, 1)).all():
+        raise ValueError(f"{what} must be boolean (or 0/1)")
+    return w.astype(bool)
+
+
+def wall_flood_fill(shape, start, goal, *, walls_h=None, walls_v=None,
+                    max_iterations=None) -> FloodFillResult:
+    """Classic micromouse flood fill (Figs. 1-2): a point robot, walls between cells.
+
+    Parameters
+    ----------
+    shape : (int, int)
+        Rows and columns ``(R, C)`` of the maze.
+    start : (int, int)
+        Start cell.
+    goal : (int, int) or array_like of int, shape (n, 2)
+        Destination cell(s).
+    walls_h : array_like of bool, shape (R - 1, C), optional
+        ``walls_h[r, c]`` blocks moves between rows ``r`` and ``r + 1`` in column ``c``.
+    walls_v : array_like of bool, shape (R, C - 1), optional
+        ``walls_v[r, c]`` blocks moves between columns ``c`` and ``c + 1`` in row ``r``.
+        The outside of the maze is always a wall.
+    max_iterations : int, optional
+
+    Returns
+    -------
+    FloodFillResult
+        As for :func:`flood_fill`; ``values`` holds -2 at the start, -3 at the goal
+        cells.  :meth:`FloodFillResult.distances` gives the Fig. 1b view (start 0, goal
+        with its step number).
+
+    Examples
+    --------
+    A 2 x 2 maze with one wall: from the top-left to the top-right goes round it.
+
+    >>> res = wall_flood_fill((2, 2), (0, 0), (0, 1), walls_v=[[True], [False]])
+    >>> res.iterations, res.path.tolist()
+    (3, [[0, 0], [1, 0], [1, 1], [0, 1]])
+    """
+    try:
+        shape = tuple(int(n) for n in shape)
+    except (TypeError, ValueError):
+        raise ValueError(f"shape must be (rows, columns), got {shape!r}") from None
+    if len(shape) != 2 or min(shape) < 1:
+        raise ValueError(f"shape must be (rows, columns) with both >= 1, got {shape}")
+    R, C = shape
+    start = _as_cell(start, shape, "start")
+    g = np.asarray(goal)
+    g = g.reshape(1, -1) if g.ndim == 1 else g
+    if g.ndim != 2 or g.shape[1] != 2 or len(g) == 0:
+        raise ValueError(f"goal must be a cell (r, c) or an array of cells, got {goal!r}")
+    goal_cells = [_as_cell(c, shape, "goal") for c in g.tolist()]
+    wh = _check_walls(walls_h, (R - 1, C), "walls_h")
+    wv = _check_walls(walls_v, (R, C - 1), "walls_v")
+    max_iterations = _check_max_iterations(max_iterations)
+
+    initial = np.zeros(shape, dtype=np.int64)
+    goal_mask = np.zeros(shape, dtype=bool)
+    goal_mask[tuple(np.array(goal_cells).T)] = True
+    initial[goal_mask] = DESTINATION
+    initial[start] = ROBOT
+    # open_moves[j]: the move neighbour_offsets(2)[j] out of each cell crosses no wall;
+    # the order is (-1, 0), (0, -1), (0, 1), (1, 0)
+    open_moves = np.ones((4, R, C), dtype=bool)
+    open_moves[0, 0, :] = False
+    open_moves[0, 1:, :] = ~wh
+    open_moves[1, :, 0] = False
+    open_moves[1, :, 1:] = ~wv
+    open_moves[2, :, -1] = False
+    open_moves[2, :, :-1] = ~wv
+    open_moves[3, -1, :] = False
+    open_moves[3, :-1, :] = ~wh
+    return _run(initial, np.ones(shape, dtype=bool), goal_mask, start,
+                np.zeros((1, 2), dtype=np.intp), 1, max_iterations, walls_open=open_moves)

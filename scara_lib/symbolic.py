@@ -1,0 +1,218 @@
+"""Symbolic SCARA kinematics with sympy: the single source of every formula.
+
+Everything numeric in :mod:`scara_lib.kinematics` is lambdified from the
+expressions built here, so no kinematic formula is typed twice by hand.
+
+Symbols (the paper's names)
+---------------------------
+``theta1, theta2, d``
+    The generalised coordinates ``q = [θ1, θ2, d]`` (two revolute joints and
+    the prismatic quill).
+``a, b, c, e``
+    Link length 1, height of joint 2 above frame 0, link length 2 and the
+    offset from joint 2 down to the end effector at ``d = 0`` (eqs. 6-7).
+``c1, c2, c3``
+    Offsets of the workspace frame "e" (eq. 10).  The paper has ``c3 = 0``;
+    :mod:`scara_lib.grid` uses ``c3`` to put the height layers on the stroke.
+``x, y, z``
+    A point in frame 0.
+
+Every builder is cached: the model is built once per process.
+
+Examples
+--------
+>>> from scara_lib import symbolic as S
+>>> S.end_effector().T
+Matrix([[a*cos(theta1) + c*cos(theta1 + theta2), a*sin(theta1) + c*sin(theta1 + theta2), b - d - e, 1]])
+"""
+from __future__ import annotations
+
+from functools import lru_cache
+
+import sympy as sp
+
+theta1, theta2, d = sp.symbols("theta1 theta2 d", real=True)
+a, b, c, e = sp.symbols("a b c e", positive=True)
+c1, c2, c3 = sp.symbols("c1 c2 c3", real=True)
+x, y, z = sp.symbols("x y z", real=True)
+#: elbow sign: +1 for arrival solution 1 (θ2 in [0, π]), -1 for solution 2
+sigma = sp.Symbol("sigma", real=True)
+
+__all__ = [
+    "theta1", "theta2", "d", "a", "b", "c", "e", "c1", "c2", "c3", "x", "y", "z", "sigma",
+    "rot_x", "rot_z", "trans", "T1", "T2", "T3", "end_effector", "T0", "T0_inverse",
+    "T0_transpose_error", "to_e", "fk_xyz", "ik_solution", "fk_ik_residual",
+]
+
+
+# ---------------------------------------------------------------- elementary transforms
+def rot_z(q) -> sp.Matrix:
+    """Homogeneous rotation by ``q`` about z (the first factor of eqs. 5, 6 and 10)."""
+    return sp.Matrix([[sp.cos(q), -sp.sin(q), 0, 0],
+                      [sp.sin(q), sp.cos(q), 0, 0],
+                      [0, 0, 1, 0],
+                      [0, 0, 0, 1]])
+
+
+def rot_x(q) -> sp.Matrix:
+    """Homogeneous rotation by ``q`` about x (the last factor of eq. 7, with ``q = π``)."""
+    return sp.Matrix([[1, 0, 0, 0],
+                      [0, sp.cos(q), -sp.sin(q), 0],
+                      [0, sp.sin(q), sp.cos(q), 0],
+                      [0, 0, 0, 1]])
+
+
+def trans(tx, ty, tz) -> sp.Matrix:
+    """Homogeneous translation by ``(tx, ty, tz)``."""
+    return sp.Matrix([[1, 0, 0, tx],
+                      [0, 1, 0, ty],
+                      [0, 0, 1, tz],
+                      [0, 0, 0, 1]])
+
+
+# ---------------------------------------------------------------- forward kinematics
+@lru_cache(maxsize=None)
+def T1() -> sp.Matrix:
+    """Eq. (5): link 1 rotates about z0 by θ1."""
+    return rot_z(theta1)
+
+
+@lru_cache(maxsize=None)
+def T2() -> sp.Matrix:
+    """Eq. (6): ``T2 = T1 · Trans(a, 0, b) · Rz(θ2)``."""
+    return sp.simplify(T1() * trans(a, 0, b) * rot_z(theta2))
+
+
+@lru_cache(maxsize=None)
+def T3() -> sp.Matrix:
+    """Eq. (7): ``T3 = T2 · Trans(c, 0, -e - d) · Rx(π)``.
+
+    ``d`` moves positively along -z1 (the quill goes down); ``Rx(π)`` turns the
+    tool frame so that its z axis points down.
+    """
+    return sp.simplify(T2() * trans(c, 0, -e - d) * rot_x(sp.pi))
+
+
+@lru_cache(maxsize=None)
+def end_effector() -> sp.Matrix:
+    """Eq. (8): the end-effector point in frame 0, ``T3 · [0, 0, 0, 1]ᵀ`` (4 × 1)."""
+    return sp.simplify(T3() * sp.Matrix([0, 0, 0, 1]))
+
+
+def fk_xyz() -> tuple[sp.Expr, sp.Expr, sp.Expr]:
+    """The three forward-kinematics expressions ``(x, y, z)`` of eq. (8)."""
+    p = end_effector()
+    return p[0], p[1], p[2]
+
+
+# ---------------------------------------------------------------- workspace frame "e"
+@lru_cache(maxsize=None)
+def T0() -> sp.Matrix:
+    """Eq. (10): frame 0 → frame "e", ``T0 = Rz(π/2) · Trans(c1, -c2, c3)``.
+
+    The paper's eq. (10) is this with ``c3 = 0``; a point seen from 0 is seen
+    from "e" as ``p_e = T0 · p_0`` (eq. 14).
+    """
+    return rot_z(sp.pi / 2) * trans(c1, -c2, c3)
+
+
+@lru_cache(maxsize=None)
+def T0_inverse() -> sp.Matrix:
+    """The true inverse of T0: frame "e" → frame 0 (the correct eq. 22).
+
+    For a rigid transform ``[R t; 0 1]`` the inverse is ``[Rᵀ -Rᵀt; 0 1]``;
+    sympy's general inverse gives the same matrix.
+    """
+    return sp.simplify(T0().inv())
+
+
+@lru_cache(maxsize=None)
+def T0_transpose_error() -> sp.Matrix:
+    """``T0ᵀ - T0⁻¹``: what the paper's eq. (22) gets wrong.
+
+    The rotation block agrees (a rotation's transpose is its inverse) but the
+    translation of T0 ends up in the bottom *row* of ``T0ᵀ``, so ``T0ᵀ · p_e``
+    has a wrong homogeneous coordinate and no translation back to frame 0.
+    """
+    return sp.simplify(T0().T - T0_inverse())
+
+
+@lru_cache(maxsize=None)
+def to_e(name: str) -> sp.Matrix:
+    """Eqs. (15)-(18): ``T0·T1``, ``T0·T2``, ``T0·T3`` and the end effector in "e".
+
+    Parameters
+    ----------
+    name : {"T1", "T2", "T3", "end_effector"}
+    """
+    builders = {"T1": T1, "T2": T2, "T3": T3, "end_effector": end_effector}
+    if name not in builders:
+        raise ValueError(f"to_e: unknown name {name!r}; use one of {sorted(builders)}")
+    return sp.simplify(T0() * builders[name]())
+
+
+# ---------------------------------------------------------------- inverse kinematics (eq. 23)
+@lru_cache(maxsize=None)
+def ik_solution() -> dict[str, sp.Expr]:
+    """Inverse kinematics derived from the forward equations (eq. 23).
+
+    Derivation (each step is done by sympy, not typed):
+
+    1. ``x² + y²`` of eq. (8) simplifies to ``a² + c² + 2ac·cos θ2``; solving
+       for ``cos θ2`` gives ``D(x, y)``.
+    2. ``θ2 = σ·acos(D)`` with ``σ = +1`` (solution 1, θ2 in [0, π]) or
+       ``σ = -1`` (solution 2).
+    3. With ``k1 = a + c·cos θ2`` and ``k2 = c·sin θ2``, eq. (8) reads
+       ``x = k1·cos θ1 - k2·sin θ1``, ``y = k1·sin θ1 + k2·cos θ1``: a linear
+       system in ``(cos θ1, sin θ1)``; its solution, up to the positive factor
+       ``k1² + k2²``, gives ``θ1 = atan2(k1·y - k2·x, k1·x + k2·y)``.
+    4. ``z = b - e - d`` solved for ``d``.
+
+    Returns
+    -------
+    dict
+        ``"cos_theta2"``: D(x, y); ``"theta2"``: θ2(D, σ) = σ·acos(D);
+        ``"theta1"``: θ1(x, y, θ2); ``"d"``: d(z).
+    """
+    X, Y, Z = fk_xyz()
+    Dsym, C, S = sp.symbols("D C S", real=True)
+    r2 = sp.trigsimp(sp.expand(X**2 + Y**2))                    # a² + 2ac·cos θ2 + c²
+    cos_t2 = sp.solve(sp.Eq(x**2 + y**2, r2.subs(sp.cos(theta2), Dsym)), Dsym)[0]
+    t2 = sigma * sp.acos(Dsym)
+    # step 3: rewrite X, Y as linear in cos θ1, sin θ1
+    Xe = sp.expand(sp.expand_trig(X)).subs({sp.cos(theta1): C, sp.sin(theta1): S})
+    Ye = sp.expand(sp.expand_trig(Y)).subs({sp.cos(theta1): C, sp.sin(theta1): S})
+    sol = sp.solve([sp.Eq(x, Xe), sp.Eq(y, Ye)], [C, S], dict=True)[0]
+    denom = sp.factor(sp.denom(sp.together(sol[C])))            # k1² + k2² > 0
+    t1 = sp.atan2(sp.simplify(sol[S] * denom), sp.simplify(sol[C] * denom))
+    d_sol = sp.solve(sp.Eq(z, Z), d)[0]
+    return {"cos_theta2": sp.simplify(cos_t2), "theta2": t2, "theta1": t1, "d": d_sol}
+
+
+@lru_cache(maxsize=None)
+def fk_ik_residual() -> tuple[sp.Expr, sp.Expr, sp.Expr]:
+    """``FK(IK(x, y, z)) - (x, y, z)`` simplified, for either elbow (``σ² = 1``).
+
+    The three entries simplify to zero: the symbolic proof that the inverse
+    kinematics inverts eq. (8) for both solutions.  Used by the tests and
+    shown in notebook 03.
+    """
+    ik = ik_solution()
+    X, Y, Z = fk_xyz()
+    D = ik["cos_theta2"]
+    # θ2 = σ·acos(D): cos θ2 = D, sin θ2 = σ·sqrt(1 - D²)
+    s2 = sigma * sp.sqrt(1 - D**2)
+    k1, k2 = a + c * D, c * s2
+    # θ1 = atan2(Sn, Cn): cos θ1 = Cn/N, sin θ1 = Sn/N with N = sqrt(Cn² + Sn²)
+    Sn = (k1 * y - k2 * x)
+    Cn = (k1 * x + k2 * y)
+    # the radicand factors to (x² + y²)², so N = x² + y² (positive off the axis)
+    N = sp.sqrt(sp.factor(sp.expand(Cn**2 + Sn**2).subs(sigma**2, 1)))
+    subs = {sp.cos(theta1): Cn / N, sp.sin(theta1): Sn / N,
+            sp.cos(theta2): D, sp.sin(theta2): s2, d: ik["d"]}
+    out = []
+    for expr, target in ((X, x), (Y, y), (Z, z)):
+        r = sp.expand(sp.expand_trig(expr)).subs(subs) - target
+        r = sp.simplify(sp.expand(sp.simplify(r)).subs(sigma**2, 1))
+        out.append(r)
+    return tuple(out)
