@@ -18,3 +18,5 @@ from .kinematics import Capsule, IKReason, Scara, solution_of
 from .data import Box, Scene, load_robot, load_scene
 
 __version__ = "0.1.0"
+from .grid import WorkspaceGrid
+from .planner import PlanResult, discretize, joint_trajectory, plan

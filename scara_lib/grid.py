@@ -1,0 +1,288 @@
+"""The workspace matrix of the paper (Figs. 9-11, eqs. 10-22).
+
+A frame "e" sits at one corner of the workspace (eq. 10):
+``T0 = Rz(π/2) · Trans(c1, -c2, c3)``, so ``x_e = c2 - y0``, ``y_e = x0 + c1``
+and ``z_e = z0 + c3``.  Cells are counted from that corner: row ``f`` along
+``x_e``, column ``c`` along ``y_e``, height ``h`` along ``z_e`` (eqs. 11-13,
+0-based here; the paper counts from 1):
+
+    f · relation = x_e,    c · relation = y_e,    h · dz = z_e
+
+Going back from "e" to 0 uses the true inverse of T0 (the paper's eq. 22
+writes ``T0ᵀ``, which loses the translation).
+
+The height layers are spaced ``dz`` (the stroke divided into a whole number
+of layers, as close to ``relation`` as possible) and offset by ``c3`` so that
+the end effector's heights at both ends of the stroke, ``d = 0`` and
+``d = d_max``, are layer centres.  The grid holds every cell that a link of
+the robot can occupy (reach plus link radius, floor to the top of the quill),
+not only the end effector's reach.
+
+Examples
+--------
+>>> from scara_lib import load_robot, load_scene
+>>> from scara_lib.grid import WorkspaceGrid
+>>> robot = load_robot("cobra600")
+>>> grid = WorkspaceGrid.for_robot(robot, cell_size=0.02)
+>>> grid.shape
+(67, 67, 35)
+>>> f, c, h = grid.to_cell(0.0, 0.0, robot.b - robot.e)      # the origin column, d = 0
+>>> grid.to_point(f, c, h).round(3).tolist()
+[0.0, 0.0, 0.387]
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .kinematics import Scara, numeric
+
+__all__ = ["WorkspaceGrid", "robot_extent", "DEFAULT_MEMORY_LIMIT", "BYTES_PER_CELL"]
+
+#: default limit on the memory a plan may allocate (bytes)
+DEFAULT_MEMORY_LIMIT = 2 * 1024**3
+#: bytes the planner needs per cell (two int32 value matrices, distances,
+#: two boolean masks, obstacle counts and working space), an upper estimate
+BYTES_PER_CELL = 48
+_EPS = 1e-9
+
+
+def robot_extent(robot: Scara) -> tuple[float, float, float]:
+    """Horizontal radius and height range any moving link can reach, metres.
+
+    Returns
+    -------
+    (R, z_lo, z_hi)
+        ``R``: largest horizontal distance from the z0 axis of a point of a
+        link; ``z_lo``, ``z_hi``: lowest and highest height of a point of a
+        link over the whole stroke (the base starts on the floor, ``z = 0``).
+    """
+    R = 0.0
+    z_lo, z_hi = 0.0, 0.0
+    for name, cap in robot.links.items():
+        p0, p1 = np.asarray(cap.p0), np.asarray(cap.p1)
+        if cap.frame == 0:
+            R = max(R, float(np.hypot(*p0[:2])) + cap.radius, float(np.hypot(*p1[:2])) + cap.radius)
+            z_hi = max(z_hi, p0[2] + cap.radius, p1[2] + cap.radius)
+        elif cap.frame == 1:
+            R = max(R, float(np.hypot(*p0[:2])) + cap.radius, float(np.hypot(*p1[:2])) + cap.radius)
+            z_hi = max(z_hi, p0[2] + cap.radius, p1[2] + cap.radius)
+            z_lo = min(z_lo, p0[2] - cap.radius, p1[2] - cap.radius)
+        elif cap.frame == 2:
+            # frame 2 sits at joint 2, a from the axis, height b
+            R = max(R, robot.a + max(np.hypot(*p0[:2]), np.hypot(*p1[:2])) + cap.radius)
+            z_hi = max(z_hi, robot.b + p0[2] + cap.radius, robot.b + p1[2] + cap.radius)
+            z_lo = min(z_lo, robot.b + p0[2] - cap.radius, robot.b + p1[2] - cap.radius)
+        else:
+            # frame 3: the end effector, z3 pointing down; over the whole stroke
+            R = max(R, robot.a + robot.c + max(np.hypot(*p0[:2]), np.hypot(*p1[:2])) + cap.radius)
+            for dd in robot.d_limits:
+                z_ee = robot.b - robot.e - dd
+                for p in (p0, p1):
+                    z_hi = max(z_hi, z_ee - p[2] + cap.radius)
+                    z_lo = min(z_lo, z_ee - p[2] - cap.radius)
+    return float(R), float(z_lo), float(z_hi)
+
+
+@dataclass(frozen=True)
+class WorkspaceGrid:
+    """The discretised workspace: geometry of the matrix, no contents.
+
+    Attributes
+    ----------
+    relation : float
+        Cell size along x_e and y_e (the paper's "relation"), metres.
+    dz : float
+        Layer spacing along z_e, metres.
+    c1, c2, c3 : float
+        Offsets of frame "e" (eq. 10).
+    shape : (F, C, H)
+        Rows, columns and heights of the matrix.
+    """
+
+    relation: float
+    dz: float
+    c1: float
+    c2: float
+    c3: float
+    shape: tuple[int, int, int]
+
+    # ------------------------------------------------------------ construction
+    @classmethod
+    def for_robot(cls, robot: Scara, cell_size: float, *, c1=None, c2=None,
+                  memory_limit: int | None = DEFAULT_MEMORY_LIMIT) -> "WorkspaceGrid":
+        """The smallest grid that holds every cell the robot's links can occupy.
+
+        Parameters
+        ----------
+        robot : Scara
+        cell_size : float
+            The paper's "relation", metres.
+        c1, c2 : float, optional
+            Frame "e" offsets (eq. 10); by default the links' horizontal reach
+            rounded up to whole cells, which puts the robot's axis on a cell
+            centre.  Given values must be at least that reach.
+        memory_limit : int or None
+            Bytes the planner may use for this grid; a larger grid raises
+            ``ValueError`` before anything is allocated.
+
+        Raises
+        ------
+        ValueError
+            For a non-positive cell size, offsets that cut off part of the
+            links' reach, or a grid over the memory limit.
+        """
+        s = float(cell_size)
+        if not (s > 0 and math.isfinite(s)):
+            raise ValueError(f"cell_size must be a positive number of metres, got {cell_size!r}")
+        R, z_lo, z_hi = robot_extent(robot)
+        auto = math.ceil(R / s - _EPS) * s
+        c1 = auto if c1 is None else float(c1)
+        c2 = auto if c2 is None else float(c2)
+        for k, v in (("c1", c1), ("c2", c2)):
+            if v < R - _EPS:
+                raise ValueError(f"workspace offset {k} = {v:.4f} m is smaller than the robot's reach "
+                                 f"with its links ({R:.4f} m): the grid would cut the arm off")
+        d0, d1 = robot.d_limits
+        n_stroke = max(1, round((d1 - d0) / s))
+        dz = (d1 - d0) / n_stroke if d1 > d0 else s
+        z_bottom = robot.b - robot.e - d1            # end effector at full stroke: a layer centre
+        below = math.ceil((z_bottom - min(z_lo, 0.0)) / dz - _EPS)
+        above = math.ceil((z_hi - z_bottom) / dz - _EPS)
+        c3 = below * dz - z_bottom                    # layer 0 at z0 = -c3, at or below the floor
+        F = math.ceil((c2 + R) / s - _EPS) + 1
+        C = math.ceil((c1 + R) / s - _EPS) + 1
+        H = below + above + 1
+        need = F * C * H * BYTES_PER_CELL
+        if memory_limit is not None and need > memory_limit:
+            raise ValueError(f"a grid of {F} x {C} x {H} cells at cell_size = {s} m needs about "
+                             f"{need / 2**20:.0f} MiB, over the limit of {memory_limit / 2**20:.0f} MiB; "
+                             "use larger cells or raise memory_limit")
+        return cls(relation=s, dz=float(dz), c1=float(c1), c2=float(c2), c3=float(c3), shape=(F, C, H))
+
+    # ------------------------------------------------------------ transforms
+    @property
+    def T0(self) -> np.ndarray:
+        """Eq. (10), frame 0 → "e", shape (4, 4)."""
+        return numeric()["T0"](self.c1, self.c2, self.c3)
+
+    @property
+    def T0_inverse(self) -> np.ndarray:
+        """The true inverse of T0, "e" → frame 0 (the corrected eq. 22), shape (4, 4)."""
+        return numeric()["T0_inverse"](self.c1, self.c2, self.c3)
+
+    @property
+    def n_cells(self) -> int:
+        F, C, H = self.shape
+        return F * C * H
+
+    def cell_to_e(self, f, c, h) -> np.ndarray:
+        """Eqs. (19)-(21): a cell's centre in frame "e", shape (..., 3)."""
+        f, c, h = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (f, c, h)))
+        return np.stack([f * self.relation, c * self.relation, h * self.dz], axis=-1)
+
+    def e_to_0(self, p_e) -> np.ndarray:
+        """Eq. (22) done right: ``p_0 = T0⁻¹ · p_e``, (..., 3) → (..., 3)."""
+        Ti = self.T0_inverse
+        return np.asarray(p_e, float) @ Ti[:3, :3].T + Ti[:3, 3]
+
+    def zero_to_e(self, p_0) -> np.ndarray:
+        """Eq. (14): ``p_e = T0 · p_0``, (..., 3) → (..., 3)."""
+        T = self.T0
+        return np.asarray(p_0, float) @ T[:3, :3].T + T[:3, 3]
+
+    def to_point(self, f, c, h) -> np.ndarray:
+        """Centre of cell (f, c, h) in frame 0 (eqs. 19-22), shape (..., 3).
+
+        Raises
+        ------
+        ValueError
+            If an index lies outside the matrix.
+        """
+        f, c, h = (np.asarray(v) for v in (f, c, h))
+        self._check_indices(f, c, h)
+        return self.e_to_0(self.cell_to_e(f, c, h))
+
+    def to_cell(self, x, y, z, *, check: bool = True) -> np.ndarray:
+        """The cell holding the frame-0 point (x, y, z) (eqs. 14, 11-13 rounded).
+
+        Returns
+        -------
+        ndarray of int, shape (..., 3)
+            ``(f, c, h)`` indices.
+
+        Raises
+        ------
+        ValueError
+            If a point lies outside the grid (no silent clipping) and ``check``.
+        """
+        p0 = np.stack(np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (x, y, z))), axis=-1)
+        pe = self.zero_to_e(p0)
+        idx = np.rint(pe / np.array([self.relation, self.relation, self.dz])).astype(np.int64)
+        if check:
+            inside = self.contains_index(idx[..., 0], idx[..., 1], idx[..., 2])
+            if not np.all(inside):
+                bad = p0[~inside].reshape(-1, 3)[0]
+                raise ValueError(f"point ({bad[0]:.4f}, {bad[1]:.4f}, {bad[2]:.4f}) m lies outside the "
+                                 f"workspace grid (x0 in [{-self.c1:.3f}, {self.x_max:.3f}], "
+                                 f"y0 in [{self.y_min:.3f}, {self.c2:.3f}], z0 in [{-self.c3:.3f}, {self.z_max:.3f}])")
+        return idx
+
+    @property
+    def x_max(self) -> float:
+        return -self.c1 + (self.shape[1] - 1) * self.relation
+
+    @property
+    def y_min(self) -> float:
+        return self.c2 - (self.shape[0] - 1) * self.relation
+
+    @property
+    def z_max(self) -> float:
+        return -self.c3 + (self.shape[2] - 1) * self.dz
+
+    def contains_index(self, f, c, h) -> np.ndarray:
+        """True where (f, c, h) is a cell of the matrix."""
+        F, C, H = self.shape
+        f, c, h = (np.asarray(v) for v in (f, c, h))
+        return (f >= 0) & (f < F) & (c >= 0) & (c < C) & (h >= 0) & (h < H)
+
+    def _check_indices(self, f, c, h):
+        if not np.all(self.contains_index(f, c, h)):
+            raise ValueError(f"cell index outside the matrix of shape {self.shape}")
+
+    def axes_0(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Frame-0 coordinates of the cell centres along each axis.
+
+        Returns
+        -------
+        (y_of_f, x_of_c, z_of_h)
+            Row f is at ``y0 = c2 - f·relation``, column c at
+            ``x0 = -c1 + c·relation``, height h at ``z0 = -c3 + h·dz``.
+        """
+        F, C, H = self.shape
+        p_f = self.e_to_0(self.cell_to_e(np.arange(F), 0, 0))
+        p_c = self.e_to_0(self.cell_to_e(0, np.arange(C), 0))
+        p_h = self.e_to_0(self.cell_to_e(0, 0, np.arange(H)))
+        return p_f[:, 1], p_c[:, 0], p_h[:, 2]
+
+    # ------------------------------------------------------------ obstacles
+    def voxelize(self, boxes) -> np.ndarray:
+        """Boolean (F, C, H) mask of the cells an obstacle box overlaps (eq. 14, Fig. 11).
+
+        A cell is an obstacle when the box and the cell's volume overlap with
+        positive volume (a box that only touches a face does not count).
+        """
+        F, C, H = self.shape
+        occ = np.zeros(self.shape, dtype=bool)
+        y_f, x_c, z_h = self.axes_0()
+        hs, hz = self.relation / 2, self.dz / 2
+        for box in boxes:
+            lo, hi = box.lo, box.hi
+            fr = np.flatnonzero((y_f - hs < hi[1] - _EPS) & (y_f + hs > lo[1] + _EPS))
+            cr = np.flatnonzero((x_c - hs < hi[0] - _EPS) & (x_c + hs > lo[0] + _EPS))
+            hr = np.flatnonzero((z_h - hz < hi[2] - _EPS) & (z_h + hz > lo[2] + _EPS))
+            if fr.size and cr.size and hr.size:
+                occ[fr[0]:fr[-1] + 1, cr[0]:cr[-1] + 1, hr[0]:hr[-1] + 1] = True
+        return occ
