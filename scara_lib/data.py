@@ -218,6 +218,13 @@ def robot_from_dict(obj: dict, where: str = "robot") -> Scara:
         links[name] = Capsule(p0=L.vector("p0", 3), p1=L.vector("p1", 3),
                               radius=L.number("radius", positive=True),
                               frame=LINK_FRAMES[name])
+    # the planner's vectorised collision test relies on the SCARA's structure
+    for name in ("link1", "link2"):
+        if abs(links[name].p0[2] - links[name].p1[2]) > 1e-12:
+            raise links_f.err(f"{name}.p1", "must be at the same height as p0 (links 1 and 2 are horizontal)")
+    q = links["link3"]
+    if any(abs(v) > 1e-12 for v in (*q.p0[:2], *q.p1[:2])):
+        raise links_f.err("link3", "must lie on the quill's axis (x = y = 0 in frame 3)")
     extra = sorted(set(links_f.obj) - set(LINK_NAMES))
     if extra:
         raise F.err("links", f"has unknown links {extra}; expected {list(LINK_NAMES)}")

@@ -73,6 +73,8 @@ ROBOT_CASES = [
     ("links.link2.radius", 0, "'links.link2.radius' must be positive"),
     ("links.link3", _DELETE, "'links.link3' is missing"),
     ("links.link1.p1", [1, 2], "'links.link1.p1' must be a list of 3 numbers"),
+    ("links.link2.p1", [0.275, 0.0, 0.1], "'links.link2.p1' must be at the same height as p0"),
+    ("links.link3.p1", [0.01, 0.0, -0.2], "'links.link3' must lie on the quill's axis"),
 ]
 
 

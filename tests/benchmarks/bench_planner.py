@@ -1,0 +1,67 @@
+"""Benchmark of the dual-grid planner (a script, not a test).
+
+    python tests/benchmarks/bench_planner.py [--repeat 5]
+
+Prints, as medians of several runs measured in this one process:
+1. the literal (loop-by-loop) planner vs the fast one on the same small scene;
+2. the fast planner on the Cobra 600 workspace at 2 cm and 1 cm cells, split
+   into discretisation, collision masks, fill and backtrack, with the peak
+   memory the planning allocates (tracemalloc, which numpy reports to).
+
+Targets: fast >= 300x literal; 2 cm <= 0.05 s; 1 cm <= 0.25 s; peak at 1 cm < 300 MB.
+"""
+import argparse
+import dataclasses
+import statistics
+import time
+import tracemalloc
+
+from scara_lib import load_robot, load_scene, plan
+from scara_lib.reference_planner import literal_plan
+
+
+def median_time(fn, repeat):
+    times = []
+    for _ in range(repeat):
+        t = time.perf_counter()
+        out = fn()
+        times.append(time.perf_counter() - t)
+    return statistics.median(times), out
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--repeat", type=int, default=5)
+    args = ap.parse_args()
+    robot, scene = load_robot("cobra600"), load_scene("fig08_environment")
+    plan(robot, scene)                                       # build the lambdified functions once
+
+    small = dataclasses.replace(scene, cell_size=0.08, c1=None, c2=None)
+    t_lit, lit = median_time(lambda: literal_plan(robot, small), max(1, args.repeat // 2))
+    t_fast, res = median_time(lambda: plan(robot, small), args.repeat * 4)
+    assert (lit["values"] == res.values).all() and lit["iterations"] == res.iterations
+    print(f"small scene {res.grid.shape} ({res.grid.n_cells} cells), {res.iterations} iterations")
+    print(f"  literal {t_lit:9.3f} s   fast {t_fast * 1e3:8.2f} ms   ratio {t_lit / t_fast:7.0f}x  (target >= 300x)")
+    print()
+    print(f"{'cells':>6} {'grid':>16} {'iter':>5} {'total':>9} {'discr.':>8} {'masks':>8} {'fill':>8} "
+          f"{'backtr.':>8} {'peak MB':>8}  target")
+    for cs, target in ((0.02, 0.05), (0.01, 0.25)):
+        sc = dataclasses.replace(scene, cell_size=cs, c1=None, c2=None)
+        runs = []
+        for _ in range(args.repeat):
+            t = time.perf_counter()
+            r = plan(robot, sc)
+            runs.append((time.perf_counter() - t, r.timings))
+        total = statistics.median(x[0] for x in runs)
+        split = {k: statistics.median(x[1][k] for x in runs) for k in runs[0][1]}
+        tracemalloc.start()
+        r = plan(robot, sc)
+        peak = tracemalloc.get_traced_memory()[1] / 1e6
+        tracemalloc.stop()
+        print(f"{cs * 100:4.0f}cm {str(r.grid.shape):>16} {r.iterations:5d} {total:8.3f}s "
+              f"{split['discretisation']:7.3f}s {split['masks']:7.3f}s {split['fill']:7.3f}s "
+              f"{split['backtrack']:7.3f}s {peak:8.1f}  <= {target} s" + ("  (< 300 MB)" if cs == 0.01 else ""))
+
+
+if __name__ == "__main__":
+    main()
