@@ -106,14 +106,17 @@ def check_path(robot, scene, res):
     assert cost == (res.iterations, res.switches)
 
 
-SMALL = [("cobra600", s) for s in (11, 12, 13)] + [("paper_scara", s) for s in (21, 22, 23)]
+# (robot, seed, cell size, crossover band): the wide bands make the paths change elbow
+SMALL = [("cobra600", 11, 0.13, 10.0), ("cobra600", 13, 0.13, 10.0), ("cobra600", 40, 0.12, 35.0),
+         ("paper_scara", 21, 0.13, 10.0), ("paper_scara", 22, 0.13, 10.0), ("paper_scara", 49, 0.12, 35.0),
+         ("paper_scara", 32, 0.12, 35.0)]
 
 
-@pytest.mark.parametrize("robot_name, seed", SMALL)
-def test_fast_planner_equals_the_literal_one(robot_name, seed):
-    robot, scene = random_scene(robot_name, seed, cell=0.13)
-    lit = literal_plan(robot, scene)
-    res = plan(robot, scene)
+@pytest.mark.parametrize("robot_name, seed, cell, band", SMALL)
+def test_fast_planner_equals_the_literal_one(robot_name, seed, cell, band):
+    robot, scene = random_scene(robot_name, seed, cell=cell)
+    lit = literal_plan(robot, scene, crossover_deg=band)
+    res = plan(robot, scene, crossover_deg=band)
     np.testing.assert_array_equal(res.free, lit["free"])
     np.testing.assert_array_equal(res.values, lit["values"])
     assert res.reached == lit["reached"] and res.iterations == lit["iterations"]
@@ -121,6 +124,8 @@ def test_fast_planner_equals_the_literal_one(robot_name, seed):
     if res.reached:
         check_path(robot, scene, res)
         np.testing.assert_array_equal(res.cells, lit["cells"])
+    if band > 10:
+        assert res.switches > 0
 
 
 @pytest.mark.parametrize("robot_name, seed", [("cobra600", s) for s in range(5)] + [("paper_scara", s) for s in range(5, 12)])
@@ -182,7 +187,8 @@ def test_no_obstacles_means_free_wherever_ik_is_valid():
 
 def test_quill_under_a_floating_box_collides():
     robot = load_robot("cobra600")
-    shelf = Box((0.38, -0.06, 0.45), (0.50, 0.06, 0.47))         # above the arm? no: above the ee, below the quill top
+    # a thin shelf above the end effector but below the top of the quill (which rises above the arm)
+    shelf = Box((0.38, -0.06, 0.45), (0.50, 0.06, 0.47))
     scene = Scene(robot="cobra600", obstacles=(), cell_size=0.02, start=(0.0, 1.0, 0.1), goal=(0.3, 0.3, 0.3))
     ws = discretize(robot, scene)
     free0 = collision_masks(robot, ws.grid, ws.obstacles)
