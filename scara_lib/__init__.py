@@ -20,3 +20,7 @@ from .data import Box, Scene, load_robot, load_scene
 __version__ = "0.1.0"
 from .grid import WorkspaceGrid
 from .planner import PlanResult, discretize, joint_trajectory, plan
+from .floodfill import FloodFillResult, WallMaze, flood_fill, markable_mask, wall_flood_fill
+from .worlds import load_maze, load_world
+from .reference import flood_fill_literal
+from . import symbolic

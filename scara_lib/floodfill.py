@@ -197,8 +197,9 @@ def _check_world(world) -> np.ndarray:
         raise ValueError(f"world must be an integer array, got dtype {arr.dtype}")
     if arr.ndim == 0 or arr.size == 0:
         raise ValueError(f"world is empty (shape {arr.shape})")
-    bad = np.setdiff1d(np.unique(arr), _CODES)
-    if bad.size:
+    outside = (arr > 0) | (arr < DESTINATION)  # cheaper than np.unique on a big world
+    if outside.any():
+        bad = np.unique(arr[outside])
         shown = ", ".join(str(int(b)) for b in bad[:5])
         raise ValueError(
             f"world has values outside {{0, -1, -2, -3}}: {shown} "
@@ -281,7 +282,13 @@ def _bfs_levels(allowed, start, goal, steps, open_moves=None, max_iterations=Non
         cand = cand[~visited[cand]]
         if cand.size == 0:  # Step 2: no cell carries the step value -> unreachable
             break
-        next_level = np.unique(cand)  # several parents may find the same cell
+        # several parents may find the same cell: sort and keep the first of each run
+        # (cheaper than np.unique on small arrays; the level stays in row-major order)
+        cand.sort()
+        first = np.empty(cand.size, dtype=bool)
+        first[0] = True
+        np.not_equal(cand[1:], cand[:-1], out=first[1:])
+        next_level = cand[first]
         visited[next_level] = True
         levels.append(next_level)
         # the whole level is marked before stopping, so values do not depend on scan order
@@ -342,12 +349,12 @@ def _run(initial, allowed, goal, reference, footprint, connectivity, max_iterati
     def unpad(flat):
         return (np.stack(np.unravel_index(flat, pshape), axis=-1) - 1).astype(np.intp)
 
-    frontiers = tuple(unpad(lev) for lev in levels)
+    # unravel all levels in one call, then split (one call per level would dominate)
+    sizes = [len(lev) for lev in levels]
+    cells = unpad(np.concatenate(levels))
+    frontiers = tuple(np.split(cells, np.cumsum(sizes)[:-1]))
     values = initial.copy()
-    if len(levels) > 1:
-        cells = np.concatenate(frontiers[1:])
-        ks = np.repeat(np.arange(1, len(levels)), [len(lev) for lev in levels[1:]])
-        values[tuple(cells.T)] = ks
+    values[tuple(cells[1:].T)] = np.repeat(np.arange(1, len(levels)), sizes[1:])
     values[initial == DESTINATION] = DESTINATION
     if reached:
         path = unpad(np.array(_backtrack(levels, goal_p.ravel(), steps, open_moves,
@@ -406,14 +413,15 @@ def flood_fill(world, *, reference=None, connectivity=1, max_iterations=None) ->
 
     Examples
     --------
-    A 2-cell robot (its reference on the left) must stay clear of the -1 above:
+    A 2-cell robot (its reference on the left): the cell above the reference stays 0,
+    because there the robot's right cell would be on the -1.
 
     >>> import numpy as np
     >>> world = np.array([[ 0, -1,  0,  0],
     ...                   [-2, -2,  0, -3]])
     >>> res = flood_fill(world)
     >>> res.values
-    array([[ 1, -1,  0,  0],
+    array([[ 0, -1,  0,  0],
            [-2,  1,  2, -3]])
     >>> res.iterations, res.footprint.tolist()
     (2, [[0, 0], [0, 1]])

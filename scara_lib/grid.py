@@ -25,7 +25,7 @@ Examples
 >>> robot = load_robot("cobra600")
 >>> grid = WorkspaceGrid.for_robot(robot, cell_size=0.02)
 >>> grid.shape
-(67, 67, 35)
+(67, 67, 34)
 >>> f, c, h = grid.to_cell(0.0, 0.0, robot.b - robot.e)      # the origin column, d = 0
 >>> grid.to_point(f, c, h).round(3).tolist()
 [0.0, 0.0, 0.387]

@@ -36,7 +36,7 @@ import numpy as np
 
 from .data import Box, Scene
 from .grid import DEFAULT_MEMORY_LIMIT, WorkspaceGrid
-from .kinematics import IKReason, Scara, solution_of
+from .kinematics import IKReason, Scara, numeric, solution_of
 
 __all__ = ["Workspace", "discretize", "collision_masks", "crossover_mask", "PlanResult", "plan",
            "joint_trajectory", "EPS2", "MOVES"]
@@ -174,7 +174,7 @@ def column_ik(robot: Scara, grid: WorkspaceGrid) -> ColumnIK:
     z_mid = robot.b - robot.e - 0.5 * (robot.d_limits[0] + robot.d_limits[1])
     q, valid, reason = robot.ik(p[..., 0], p[..., 1], z_mid)
     z_h = grid.e_to_0(grid.cell_to_e(0, 0, np.arange(H)))[:, 2]
-    d_h = robot.ik(robot.a + robot.c, 0.0, z_h)[0][0, :, 2]
+    d_h = np.asarray(numeric()["d"](z_h, robot.b, robot.e), dtype=float)      # eq. 23: d(z)
     return ColumnIK(theta1=q[..., 0], theta2=q[..., 1], reason=reason, d=d_h,
                     d_ok=robot.within(d_h, robot.d_limits))
 

@@ -1,0 +1,133 @@
+"""Tests of scara_lib.worlds: the shipped worlds, the two file formats, the builders."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from scara_lib.floodfill import flood_fill
+from scara_lib.worlds import (FIG3_BOXES, FOOTPRINTS, WORLDS_DIR, format_matrix, list_worlds,
+                              load_maze, load_world, parse_maze, parse_world, place_robot,
+                              rasterize_boxes)
+
+EXPECTED = {  # name: (shape, iterations) as stated in data/worlds/README.md
+    "paper_fig13": ((12, 7), 19),
+    "open_field": ((8, 10), 16),
+    "dead_end": ((7, 10), 15),
+    "unreachable": ((5, 8), None),
+    "tunnel_3d": ((4, 4, 3), 14),
+}
+
+
+def test_shipped_worlds_are_all_listed():
+    assert set(list_worlds()) == set(EXPECTED)
+    assert list_worlds(".maze") == ["paper_fig1"]
+
+
+@pytest.mark.parametrize("name", sorted(EXPECTED))
+def test_shipped_world(name):
+    path = WORLDS_DIR / f"{name}.txt"
+    before = path.read_bytes()
+    world = load_world(name)
+    shape, iterations = EXPECTED[name]
+    assert world.shape == shape and world.dtype == np.int64
+    assert flood_fill(world).iterations == iterations
+    np.testing.assert_array_equal(load_world(path), world)  # by path too
+    assert path.read_bytes() == before
+
+
+def test_fig13_world_robot_is_the_2x2_square():
+    world = load_world("paper_fig13")
+    np.testing.assert_array_equal(np.argwhere(world == -2), [[8, 0], [8, 1], [9, 0], [9, 1]])
+    assert (world == -3).sum() == 6 and (world == -1).sum() == 19
+
+
+def test_fig3_boxes_discretise_to_the_fig13_world():
+    np.testing.assert_array_equal(rasterize_boxes((12, 7), **FIG3_BOXES), load_world("paper_fig13"))
+
+
+def test_maze_file():
+    maze = load_maze("paper_fig1")
+    assert maze.shape == (6, 6) and maze.start == (5, 0)
+    np.testing.assert_array_equal(maze.goal, [[2, 2]])
+    assert maze.walls_h.shape == (5, 6) and maze.walls_v.shape == (6, 5)
+    assert maze.walls_v[5, 0]  # S closed in on the right: first move vertical
+    assert maze.flood_fill().iterations == 11
+
+
+def test_3d_layers():
+    w = parse_world("-2 0\n0 0\n---\n0 0\n0 -3\n")
+    assert w.shape == (2, 2, 2) and w[0, 0, 0] == -2 and w[1, 1, 1] == -3
+
+
+@pytest.mark.parametrize("text, match", [
+    ("-2 0 -3\n0 0\n", r"line 2: 2 values, expected 3 \(ragged rows\)"),
+    ("# c\n-2 0 x\n", r"line 2: 'x' is not an integer"),
+    ("-2 0 1.5\n", r"line 1: '1.5' is not an integer"),
+    ("-2 0 -3\n0 4 0\n", r"line 2: value 4 is not one of 0, -1, -2, -3"),
+    ("-2 0 -3\n0 1 0\n", r"line 2: value 1 is not one of"),
+    ("# only a comment\n", "no matrix rows"),
+    ("-2 0\n---\n0 0 -3\n", "ragged rows"),
+    ("-2 0\n---\n---\n0 -3\n", "line 3: empty layer"),
+])
+def test_malformed_world_file_names_file_and_line(tmp_path, text, match):
+    path = tmp_path / "bad_world.txt"
+    path.write_text(text)
+    with pytest.raises(ValueError, match=match) as err:
+        load_world(path)
+    assert "bad_world.txt" in str(err.value)
+    assert path.read_text() == text  # never modified
+
+
+MAZE = """\
++---+---+
+| S |   |
++   +   +
+|     G |
++---+---+
+"""
+
+
+def test_parse_small_maze():
+    m = parse_maze(MAZE)
+    assert m.walls_v.tolist() == [[True], [False]] and not m.walls_h.any()
+    assert m.flood_fill().iterations == 2
+
+
+@pytest.mark.parametrize("text, match", [
+    (MAZE.replace("| S |", "| S *"), r"line 2: expected '\|' or ' '"),
+    (MAZE.replace(" S ", "   "), "exactly one start S, found 0"),
+    (MAZE.replace("|     G |", "| S   G |"), "exactly one start S, found 2"),
+    (MAZE.replace(" G ", "   "), "no goal G"),
+    (MAZE.replace(" S ", " X "), "line 2: unknown cell mark 'X'"),
+    (MAZE.replace("+   +   +", "+ - +   +"), r"line 3: expected '\+---' or '\+   '"),
+    ("\n".join(MAZE.splitlines()[:4]), "needs 2 R \\+ 1 drawing lines"),
+    ("+--+\n| S |\n+---+\n", "line 1: the top line"),
+])
+def test_malformed_maze_file_names_file_and_line(tmp_path, text, match):
+    path = tmp_path / "bad.maze"
+    path.write_text(text)
+    with pytest.raises(ValueError, match=match) as err:
+        load_maze(path)
+    assert "bad.maze" in str(err.value)
+
+
+def test_missing_file():
+    with pytest.raises(FileNotFoundError, match="no_such_world"):
+        load_world("no_such_world")
+
+
+def test_place_robot():
+    world = load_world("paper_fig13")
+    before = world.copy()
+    w2 = place_robot(world, FOOTPRINTS["1x2 bar"], (8, 0))
+    np.testing.assert_array_equal(world, before)
+    np.testing.assert_array_equal(np.argwhere(w2 == -2), [[8, 0], [8, 1]])
+    assert flood_fill(w2).iterations == 18
+    with pytest.raises(ValueError, match="would leave the matrix"):
+        place_robot(world, FOOTPRINTS["3x3 square"], (10, 0))
+    with pytest.raises(ValueError, match="would cover an obstacle"):
+        place_robot(world, FOOTPRINTS["2x2 square"], (6, 0))
+
+
+def test_format_matrix():
+    assert format_matrix([[-2, 1], [10, -3]]) == " -2  1\n 10 -3"
