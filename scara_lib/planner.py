@@ -183,7 +183,8 @@ def crossover_mask(theta2: np.ndarray, crossover_deg: float) -> np.ndarray:
     """True where θ2 lies within ±crossover_deg of 0° or 180° (the paper's 10° band)."""
     band = math.radians(crossover_deg)
     t = np.abs(theta2)
-    return (t <= band + 1e-12) | (t >= math.pi - band - 1e-12)
+    # acos near ±1 carries ~1e-8 rad of rounding, so the band edges get a 1e-7 rad tolerance
+    return (t <= band + 1e-7) | (t >= math.pi - band - 1e-7)
 
 
 def _seg_dist2(px, py, ax, ay, bx, by):

@@ -1,0 +1,464 @@
+"""Drawings of the discretised workspace and of planned paths (notebooks 04 and 05).
+
+Every function takes ``ax=None`` / ``axes=None`` (new axes are made when
+omitted), only *draws* what :mod:`scara_lib.planner` and
+:mod:`scara_lib.occupancy` computed, never plans, and returns the list of
+artists it added.
+
+Functions
+---------
+draw_matrices_fig12    the two matrices of Fig. 12 (obstacles, start, goal), 3-D or one layer
+draw_occupied_cells    the cells the links occupy for one cell and one solution
+draw_path_3d           Fig. 14: the path, solution 1 and solution 2 segments told apart
+draw_path_top          the same path seen from above, with the crossover cells
+draw_joint_trajectory  θ1, θ2 (degrees) and d against time, elbow changes marked
+animate_path           a FuncAnimation of the arm moving along the path
+
+Colours
+-------
+``palette="colorblind"`` (default) draws solution 1 in Okabe-Ito blue with a
+solid line and solution 2 in Okabe-Ito vermillion with a dashed line, so the
+two stay apart in any colour-vision deficiency and in grey print;
+``palette="paper"`` uses the paper's green / red (still solid / dashed).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import matplotlib.pyplot as plt
+from matplotlib.animation import FuncAnimation
+from matplotlib.colors import ListedColormap
+from matplotlib.lines import Line2D
+from matplotlib.patches import Patch
+
+from ..occupancy import link_occupancy
+from ..planner import joint_trajectory
+from .robot import (_axes2d, _axes3d, _is_3d, _set_equal_3d, draw_boxes, draw_boxes_top, draw_robot,
+                    draw_robot_top)
+
+__all__ = ["PALETTES", "draw_matrices_fig12", "draw_occupied_cells", "draw_path_3d", "draw_path_top",
+           "draw_joint_trajectory", "animate_path"]
+
+#: line styles of solution 1 and solution 2 per palette: (colour, linestyle)
+PALETTES = {
+    "colorblind": {1: ("#0072B2", "-"), 2: ("#D55E00", "--")},    # Okabe-Ito blue, vermillion
+    "paper": {1: ("#2ca02c", "-"), 2: ("#d62728", "--")},         # the paper's green, red
+}
+#: Fig. 11/12 colours: obstacles, start, goal
+OBSTACLE_COLOR, START_COLOR, GOAL_COLOR = "k", "#d62728", "#2ca02c"
+#: link colours in the occupancy drawing
+LINK_COLORS = {"link1": "#0072B2", "link2": "#009E73", "link3": "#CC79A7"}
+
+
+def _palette(name):
+    try:
+        return PALETTES[name]
+    except KeyError:
+        raise ValueError(f"palette must be one of {sorted(PALETTES)}, got {name!r}") from None
+
+
+def _result_parts(obj):
+    """(workspace, result or None) from a Workspace or a PlanResult."""
+    if hasattr(obj, "workspace"):
+        return obj.workspace, obj
+    if hasattr(obj, "matrices"):
+        return obj, None
+    raise TypeError(f"expected a Workspace or a PlanResult, got {type(obj).__name__}")
+
+
+def _cell_points(grid, cells):
+    """Frame-0 centres of cells (n, 3), also for cells outside the matrix."""
+    cells = np.asarray(cells).reshape(-1, 3)
+    return grid.e_to_0(grid.cell_to_e(cells[:, 0], cells[:, 1], cells[:, 2]))
+
+
+# ---------------------------------------------------------------- Fig. 12
+def draw_matrices_fig12(workspace_or_result, *, layer=None, axes=None, values=False, max_obstacles=6000):
+    """The two matrices of Fig. 12: (a) arrival solution 1, (b) arrival solution 2.
+
+    Cells are drawn at their indices, like the paper: obstacles (-1) black,
+    the start (-2, in its own solution's matrix only) red, the goal (-3, in
+    both) green.
+
+    Parameters
+    ----------
+    workspace_or_result : Workspace or PlanResult
+    layer : int, optional
+        Draw only height ``h = layer`` as an image (rows f down, columns c
+        across); default: all cells as a 3-D scatter over (f, c, h).
+    axes : two Axes (3-D without ``layer``, 2-D with it), optional
+    values : bool
+        With a PlanResult and a ``layer``: show the filled step counts too.
+    max_obstacles : int
+        In 3-D, draw at most this many obstacle cells (the ones on the
+        obstacles' surfaces first), to keep the figure light.
+
+    Returns
+    -------
+    list of artists
+    """
+    ws, res = _result_parts(workspace_or_result)
+    M = ws.matrices()
+    if values and res is not None:
+        M = res.values
+    F, C, H = M.shape[1:]
+    if axes is None:
+        fig = plt.figure(figsize=(10.5, 4.8))
+        proj = None if layer is not None else "3d"
+        axes = [fig.add_subplot(1, 2, k + 1, projection=proj) for k in range(2)]
+    axes = list(np.ravel(axes))
+    if len(axes) != 2:
+        raise ValueError("draw_matrices_fig12 needs two axes")
+    artists = []
+    if layer is not None:
+        layer = int(layer)
+        if not 0 <= layer < H:
+            raise ValueError(f"layer must be in [0, {H - 1}], got {layer}")
+        vmax = max(1, int(M[..., layer].max()))
+        for k, ax in enumerate(axes):
+            if _is_3d(ax):
+                raise ValueError("a layer is drawn on 2-D axes")
+            S = M[k, :, :, layer]
+            rgb = np.ones(S.shape + (3,))
+            if values and res is not None:
+                cm = plt.get_cmap("viridis")
+                pos = S > 0
+                rgb[pos] = cm(S[pos] / vmax)[:, :3] * 0.7 + 0.3
+            for val, col in ((-1, (0, 0, 0)), (-2, (0.84, 0.15, 0.16)), (-3, (0.17, 0.63, 0.17))):
+                rgb[S == val] = col
+            artists.append(ax.imshow(rgb, origin="upper", interpolation="nearest",
+                                     extent=(-0.5, C - 0.5, F - 0.5, -0.5)))
+            ax.set_xlabel("column c (along $y_e$ = +x0)")
+            ax.set_ylabel("row f (along $x_e$ = −y0)")
+            artists.append(ax.set_title(f"({'ab'[k]}) solution {k + 1}, layer h = {layer}", fontsize=10))
+    else:
+        obst = ws.obstacles
+        # surface cells of the obstacles first (interior cells are hidden anyway)
+        pad = np.pad(obst, 1, constant_values=False)
+        inner = obst.copy()
+        for ax_ in range(3):
+            for sh in (1, -1):
+                inner &= np.roll(pad, sh, axis=ax_)[1:-1, 1:-1, 1:-1]
+        surf = np.argwhere(obst & ~inner)
+        if len(surf) > max_obstacles:
+            surf = surf[np.linspace(0, len(surf) - 1, max_obstacles).astype(int)]
+        for k, ax in enumerate(axes):
+            if not _is_3d(ax):
+                raise ValueError("the 3-D view needs 3-D axes (or give a layer)")
+            artists.append(ax.scatter(surf[:, 0], surf[:, 1], surf[:, 2], s=4, c=OBSTACLE_COLOR,
+                                      marker="s", alpha=0.35, depthshade=False, label="obstacle (−1)"))
+            for val, col, mk, lab in ((-2, START_COLOR, "o", "start (−2)"), (-3, GOAL_COLOR, "o", "goal (−3)")):
+                P = np.argwhere(M[k] == val)
+                if len(P):
+                    artists.append(ax.scatter(P[:, 0], P[:, 1], P[:, 2], s=90, c=col, marker=mk,
+                                              edgecolors="k", depthshade=False, label=lab, zorder=10))
+            ax.set_xlim(0, F - 1)
+            ax.set_ylim(0, C - 1)
+            ax.set_zlim(0, H - 1)
+            ax.set_box_aspect((F, C, H * ws.grid.dz / ws.grid.relation))
+            ax.set_xlabel("f")
+            ax.set_ylabel("c")
+            ax.set_zlabel("h")
+            ax.view_init(elev=25, azim=-130)
+            artists.append(ax.set_title(f"({'ab'[k]}) matrix of arrival solution {k + 1}", fontsize=10))
+            artists.append(ax.legend(loc="upper left", fontsize=8))
+    return artists
+
+
+# ---------------------------------------------------------------- occupied cells
+def draw_occupied_cells(robot, grid, obstacles, cell, solution, *, ax=None, near=0.12, title=True):
+    """The cells the links occupy with the end effector on ``cell`` (one solution).
+
+    The occupancy comes from :func:`scara_lib.occupancy.link_occupancy` (the
+    planner's rule).  Each link's cells are small squares in its colour; the
+    ones on an obstacle or outside the matrix are red crosses; obstacle cells
+    within ``near`` metres of the arm are grey; the arm itself is drawn over
+    them.  Frame-0 coordinates.
+
+    Returns
+    -------
+    list of artists
+    """
+    ax = _axes3d(ax)
+    occ = link_occupancy(robot, grid, obstacles, cell, solution)
+    artists = []
+    pts_all = [occ.point]
+    for name, cells in occ.cells.items():
+        P = _cell_points(grid, cells)
+        pts_all.append(P)
+        hit = occ.hits[name]
+        if np.any(~hit):
+            artists.append(ax.scatter(*P[~hit].T, s=10, marker="s", c=LINK_COLORS.get(name, "C0"),
+                                      alpha=0.5, depthshade=False, label=f"{name} cells"))
+        if np.any(hit):
+            artists.append(ax.scatter(*P[hit].T, s=40, marker="x", c="#d62728", depthshade=False,
+                                      label=f"{name} on obstacle / outside", zorder=8))
+    P = np.concatenate([p.reshape(-1, 3) for p in pts_all])
+    lo, hi = P.min(axis=0) - near, P.max(axis=0) + near
+    ob = np.argwhere(obstacles)
+    if len(ob):
+        Q = _cell_points(grid, ob)
+        keep = np.all((Q >= lo) & (Q <= hi), axis=1)
+        if np.any(keep):
+            artists.append(ax.scatter(*Q[keep].T, s=6, marker="s", c="0.45", alpha=0.25,
+                                      depthshade=False, label="obstacle cells"))
+    if occ.q is not None:
+        artists += draw_robot(robot, *occ.q, ax=ax, color="0.15", alpha=0.6)
+    artists.append(ax.scatter(*occ.point, s=80, marker="*", c="gold", edgecolors="k", depthshade=False,
+                              zorder=9, label=f"cell {occ.cell}"))
+    lo[2] = min(lo[2], 0.0)
+    _set_equal_3d(ax, lo, hi)
+    ax.set_proj_type("ortho")
+    ax.view_init(elev=28, azim=-60)
+    ax.set_xlabel("x0 (m)")
+    ax.set_ylabel("y0 (m)")
+    ax.set_zlabel("z0 (m)")
+    if title:
+        ok = occ.free
+        artists.append(ax.set_title(occ.describe(), fontsize=9, color="k" if ok else "#d62728"))
+    artists.append(ax.legend(loc="upper left", fontsize=7))
+    return artists
+
+
+# ---------------------------------------------------------------- Fig. 14
+def _segments(result):
+    """Runs of waypoints with the same T: list of (T, points (m, 3))."""
+    cells, pts = result.cells, result.points
+    runs = []
+    if len(cells) == 0:
+        return runs
+    start = 0
+    T = cells[:, 3]
+    for i in range(1, len(T) + 1):
+        if i == len(T) or T[i] != T[start]:
+            # a run ends at i-1; the next run starts at i (an elbow change has no length)
+            runs.append((int(T[start]), pts[start:i]))
+            start = i
+    return runs
+
+
+def _path_handles(pal, result):
+    h = [Line2D([], [], color=pal[1][0], ls=pal[1][1], lw=2.5, label="arrival solution 1"),
+         Line2D([], [], color=pal[2][0], ls=pal[2][1], lw=2.5, label="arrival solution 2"),
+         Line2D([], [], marker="o", ls="", color="w", mec="k", label="start"),
+         Line2D([], [], marker="*", ls="", ms=13, color="gold", mec="k", label="goal")]
+    if result.switches:
+        h.append(Line2D([], [], marker="D", ls="", color="w", mec="k", label="elbow change"))
+    return h
+
+
+def draw_path_3d(result, *, ax=None, palette="colorblind", obstacles=None, robot=None, lw=2.5,
+                 view=(25, -55)):
+    """Fig. 14: the planned path in 3-D.
+
+    Segments travelled with arrival solution 1 and 2 in two colours and two
+    line styles (see ``palette``), the start a circle, the goal an asterisk,
+    elbow changes diamonds, the obstacles' boxes (``obstacles``: a sequence
+    of Box, e.g. ``scene.obstacles``) and, with ``robot``, the arm at the start.
+
+    Returns
+    -------
+    list of artists
+    """
+    ax = _axes3d(ax)
+    pal = _palette(palette)
+    artists = []
+    if obstacles:
+        artists += draw_boxes(obstacles, ax=ax)
+    if robot is not None and len(result.joints):
+        artists += draw_robot(robot, *result.joints[0], ax=ax, color="0.55", alpha=0.6)
+    for T, P in _segments(result):
+        col, ls = pal[T]
+        (ln,) = ax.plot(*P.T, color=col, ls=ls, lw=lw, marker=".", ms=4)
+        artists.append(ln)
+    g = np.asarray(result.workspace.goal, float)
+    if len(result.points):
+        s = result.points[0]
+        artists.append(ax.scatter(*s, s=60, marker="o", c="w", edgecolors="k", depthshade=False, zorder=9))
+        sw = np.flatnonzero(np.diff(result.cells[:, 3]) != 0) + 1
+        if sw.size:
+            artists.append(ax.scatter(*result.points[sw].T, s=70, marker="D", c="w", edgecolors="k",
+                                      depthshade=False, zorder=9))
+    artists.append(ax.scatter(*g, s=260, marker="*", c="gold", edgecolors="k", depthshade=False, zorder=10))
+    grid = result.grid
+    R = max(abs(grid.c1), abs(grid.c2))
+    _set_equal_3d(ax, (-R, -R, 0.0), (R, R, max(grid.z_max, 0.1)))
+    ax.set_proj_type("ortho")
+    if view is not None:
+        ax.view_init(elev=view[0], azim=view[1])
+    ax.set_xlabel("x0 (m)")
+    ax.set_ylabel("y0 (m)")
+    ax.set_zlabel("z0 (m)")
+    artists.append(ax.legend(handles=_path_handles(pal, result), loc="upper left", fontsize=8))
+    return artists
+
+
+def draw_path_top(result, *, ax=None, palette="colorblind", obstacles=None, robot=None, show_cross=True,
+                  lw=2.5, legend=True):
+    """The planned path seen from above (x0-y0), like :func:`draw_path_3d`.
+
+    With ``show_cross`` the columns of the crossover band (``result.cross``:
+    both matrices linked, the elbow can change there) are small black dots;
+    with ``robot`` the arm at the start (grey) and at the goal (light) are
+    drawn from above, and the reach circle.
+
+    Returns
+    -------
+    list of artists
+    """
+    ax = _axes2d(ax)
+    pal = _palette(palette)
+    grid = result.grid
+    artists = []
+    if obstacles:
+        artists += draw_boxes_top(obstacles, ax=ax)
+    if robot is not None:
+        R = robot.reach()[1]
+        t = np.linspace(0, 2 * np.pi, 361)
+        (ln,) = ax.plot(R * np.cos(t), R * np.sin(t), ":", color="0.4", lw=0.8)
+        artists.append(ln)
+        if len(result.joints):
+            artists += draw_robot_top(robot, *result.joints[0], ax=ax, color="0.6", alpha=0.35)
+            artists += draw_robot_top(robot, *result.joints[-1], ax=ax, color=pal[int(result.cells[-1, 3])][0],
+                                      alpha=0.25)
+    if show_cross and np.any(result.cross):
+        y_f, x_c, _ = grid.axes_0()
+        f, c = np.nonzero(result.cross)
+        artists.append(ax.scatter(x_c[c], y_f[f], s=10, c="k", marker="o", zorder=6,
+                                  label="crossover band"))
+    for T, P in _segments(result):
+        col, ls = pal[T]
+        (ln,) = ax.plot(P[:, 0], P[:, 1], color=col, ls=ls, lw=lw, zorder=7)
+        artists.append(ln)
+    if len(result.points):
+        (s,) = ax.plot(*result.points[0, :2], "o", color="w", mec="k", ms=8, zorder=9)
+        artists.append(s)
+        sw = np.flatnonzero(np.diff(result.cells[:, 3]) != 0) + 1
+        if sw.size:
+            (m,) = ax.plot(result.points[sw, 0], result.points[sw, 1], "D", color="w", mec="k", ms=8, zorder=9)
+            artists.append(m)
+    g = result.workspace.goal
+    (gs,) = ax.plot([g[0]], [g[1]], "*", color="gold", mec="k", ms=16, zorder=10)
+    artists.append(gs)
+    ax.set_xlim(-grid.c1, grid.x_max)
+    ax.set_ylim(grid.y_min, grid.c2)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x0 (m)")
+    ax.set_ylabel("y0 (m)")
+    if legend:
+        h = _path_handles(pal, result)
+        if show_cross and np.any(result.cross):
+            h.append(Line2D([], [], marker="o", ls="", ms=4, color="k", label="crossover band"))
+        artists.append(ax.legend(handles=h, loc="lower left", fontsize=8))
+    return artists
+
+
+# ---------------------------------------------------------------- joint trajectory
+def draw_joint_trajectory(result, *, axes=None, step_time=1.0, palette="colorblind"):
+    """θ1, θ2 (degrees) and d (metres) against time (:func:`scara_lib.planner.joint_trajectory`).
+
+    Waypoints are coloured by arrival solution; every elbow change is a
+    vertical dotted line on the three axes.
+
+    Returns
+    -------
+    list of artists
+    """
+    if axes is None:
+        _, axes = plt.subplots(3, 1, figsize=(7.5, 6.0), sharex=True)
+    axes = list(np.ravel(axes))
+    if len(axes) != 3:
+        raise ValueError("draw_joint_trajectory needs three axes")
+    pal = _palette(palette)
+    t, q, sw = joint_trajectory(result, step_time=step_time)
+    T = result.cells[:, 3] if len(result.cells) else np.zeros(0, int)
+    series = [(np.degrees(q[:, 0]) if len(q) else q, "θ1 (deg)"),
+              (np.degrees(q[:, 1]) if len(q) else q, "θ2 (deg)"),
+              (q[:, 2] if len(q) else q, "d (m)")]
+    artists = []
+    for ax, (y, lab) in zip(axes, series):
+        if len(t):
+            (ln,) = ax.plot(t, y, color="0.5", lw=1.0, zorder=1)
+            artists.append(ln)
+            for k in (1, 2):
+                m = T == k
+                if np.any(m):
+                    artists.append(ax.scatter(t[m], y[m], s=12, color=pal[k][0],
+                                              marker="o" if k == 1 else "^", zorder=3,
+                                              label=f"solution {k}"))
+        for i in sw:
+            artists.append(ax.axvline(t[i], color="k", ls=":", lw=1.2))
+        ax.set_ylabel(lab)
+        ax.grid(alpha=0.3)
+    axes[-1].set_xlabel(f"time (s, {step_time:g} s per cell move)")
+    if len(sw):
+        axes[0].plot([], [], color="k", ls=":", label="elbow change")
+    artists.append(axes[0].legend(loc="best", fontsize=8))
+    return artists
+
+
+# ---------------------------------------------------------------- animation
+def animate_path(robot, scene, result, *, interval=150, max_frames=30, figsize=(7.0, 3.0), dpi=60,
+                 palette="colorblind"):
+    """The arm moving along the path: top view and 3-D side by side.
+
+    At most ``max_frames`` waypoints are shown (evenly spaced, the start,
+    the goal and every elbow change always included).  The figure is closed
+    before returning, so only the animation is displayed.
+
+    Returns
+    -------
+    matplotlib.animation.FuncAnimation
+    """
+    if not result.reached or len(result.joints) == 0:
+        raise ValueError("animate_path needs a plan that reached its goal")
+    n = len(result.joints)
+    pal = _palette(palette)
+    keep = set(np.linspace(0, n - 1, min(n, max_frames)).round().astype(int).tolist())
+    sw = np.flatnonzero(np.diff(result.cells[:, 3]) != 0) + 1
+    for i in sw:
+        keep |= {int(i - 1), int(i)}
+    frames = sorted(keep)
+    while len(frames) > max_frames:             # drop evenly spaced frames that are not switches
+        must = {0, n - 1} | {int(i) for i in sw} | {int(i - 1) for i in sw}
+        drop = [f for f in frames if f not in must]
+        if not drop:
+            break
+        frames.remove(drop[len(drop) // 2])
+    fig = plt.figure(figsize=figsize, dpi=dpi)
+    ax2 = fig.add_subplot(1, 2, 1)
+    ax3 = fig.add_subplot(1, 2, 2, projection="3d")
+    grid = result.grid
+    R = max(grid.c1, grid.c2)
+
+    def draw(i):
+        ax2.cla()
+        ax3.cla()
+        k = int(result.cells[i, 3])
+        col = pal[k][0]
+        draw_boxes_top(scene.obstacles, ax=ax2, labels=False)
+        P = result.points
+        ax2.plot(P[:, 0], P[:, 1], color="0.7", lw=1)
+        ax2.plot(P[: i + 1, 0], P[: i + 1, 1], color=col, lw=2, ls=pal[k][1])
+        draw_robot_top(robot, *result.joints[i], ax=ax2, color=col, alpha=0.5)
+        ax2.plot(*scene.goal[:2], "*", color="gold", mec="k", ms=13, zorder=10)
+        ax2.set_xlim(-R, R)
+        ax2.set_ylim(-R, R)
+        ax2.set_aspect("equal")
+        ax2.set_title(f"waypoint {i}/{n - 1}, solution {k}", fontsize=9)
+        ax2.tick_params(labelsize=7)
+        draw_boxes(scene.obstacles, ax=ax3)
+        draw_robot(robot, *result.joints[i], ax=ax3, color=col, lw_per_metre=60)
+        ax3.plot(*P[: i + 1].T, color=col, lw=1.5)
+        ax3.scatter(*scene.goal, s=120, marker="*", c="gold", edgecolors="k", depthshade=False)
+        _set_equal_3d(ax3, (-R, -R, 0.0), (R, R, max(grid.z_max, 0.1)))
+        ax3.set_proj_type("ortho")
+        ax3.view_init(elev=25, azim=-55)
+        ax3.tick_params(labelsize=6)
+        return []
+
+    fig.tight_layout()
+    anim = FuncAnimation(fig, draw, frames=frames, interval=interval, blit=False, repeat=True)
+    plt.close(fig)
+    return anim
