@@ -34,7 +34,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .data import Box, Scene
+from .data import Scene
 from .grid import DEFAULT_MEMORY_LIMIT, WorkspaceGrid
 from .kinematics import IKReason, Scara, numeric, solution_of
 
@@ -395,7 +395,6 @@ def _backtrack(dist: np.ndarray, cross_ok: np.ndarray, start_k: int, start_cell,
         level[v - 1] = np.unique(np.concatenate([prev, partners(prev, v - 1)]))
     # 2. fewest switches from the start, forward over those states
     INF = np.iinfo(np.int32).max // 4
-    sw = {}
     sw_arr = np.full(2 * N, INF, dtype=np.int32)
     s0 = start_k * N + int(np.dot(start_cell, strides))
     sw_arr[s0] = 0
@@ -550,7 +549,6 @@ def plan(robot: Scara, scene: Scene, *, goal=None, start=None, crossover_deg: fl
         raise ValueError(_start_problem(robot, ws, ik, free))
     dist, reached_at, _ = _dual_fill(free, cross, sk, ws.start_cell, ws.goal_cell)
     t3 = time.perf_counter()
-    g = tuple(ws.goal_cell)
     values = ws.matrices()
     mark = dist > 0
     values[mark] = dist[mark]

@@ -11,8 +11,6 @@ It is slow (pure Python) and meant for small grids: it is the oracle that
 """
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from .kinematics import Scara
@@ -103,7 +101,6 @@ def literal_plan(robot: Scara, scene, *, goal=None, start=None, crossover_deg: f
                     free[k, f, c, h] = ok
                     if ok:
                         theta2[k, f, c, h] = q[1]
-    band = math.radians(crossover_deg)
     goal_cell = tuple(int(v) for v in ws.goal_cell)
     start_k = ws.start_solution - 1
     start_cell = tuple(int(v) for v in ws.start_cell)

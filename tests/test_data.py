@@ -1,12 +1,11 @@
 """Robot and scene files: every file loads; malformed files name the file and the field."""
-import copy
 import dataclasses
 import json
 import math
 
 import pytest
 
-from scara_lib import Box, Scene, load_robot, load_scene
+from scara_lib import Box, load_robot, load_scene
 from scara_lib.data import DATA_DIR
 
 ROBOT_FILES = sorted((DATA_DIR / "robots").glob("*.json"))

@@ -12,7 +12,7 @@ import pytest  # noqa: E402
 from matplotlib.animation import FuncAnimation  # noqa: E402
 from matplotlib.artist import Artist  # noqa: E402
 
-from scara_lib import discretize, load_robot, load_scene, plan  # noqa: E402
+from scara_lib import load_robot, load_scene, plan  # noqa: E402
 from scara_lib.occupancy import link_occupancy  # noqa: E402
 from scara_lib.plotting import (PALETTES, animate_path, draw_joint_trajectory,  # noqa: E402
                                 draw_matrices_fig12, draw_occupied_cells, draw_path_3d, draw_path_top)

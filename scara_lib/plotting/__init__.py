@@ -3,3 +3,7 @@ never compute a plan themselves, and return the artists they made.
 
 One submodule per notebook topic; everything is re-exported here.
 """
+from .robot import *  # noqa: F401,F403  (notebook 03: arm, obstacles, workspace, IK)
+from .grids import (CODE_COLORS, draw_boxes, draw_cell_mask, draw_footprint, draw_matrix,
+                    draw_path_arrows, draw_walls)
+from .planner import *  # noqa: F401,F403  (notebooks 04-05: matrices, occupied cells, paths)

@@ -23,18 +23,15 @@ two stay apart in any colour-vision deficiency and in grey print;
 """
 from __future__ import annotations
 
-import math
 
 import numpy as np
 import matplotlib.pyplot as plt
 from matplotlib.animation import FuncAnimation
-from matplotlib.colors import ListedColormap
 from matplotlib.lines import Line2D
-from matplotlib.patches import Patch
 
 from ..occupancy import link_occupancy
 from ..planner import joint_trajectory
-from .robot import (_axes2d, _axes3d, _is_3d, _set_equal_3d, draw_boxes, draw_boxes_top, draw_robot,
+from .robot import (_axes2d, _axes3d, _is_3d, _set_equal_3d, draw_boxes_3d, draw_boxes_top, draw_robot,
                     draw_robot_top)
 
 __all__ = ["PALETTES", "draw_matrices_fig12", "draw_occupied_cells", "draw_path_3d", "draw_path_top",
@@ -265,7 +262,7 @@ def draw_path_3d(result, *, ax=None, palette="colorblind", obstacles=None, robot
     pal = _palette(palette)
     artists = []
     if obstacles:
-        artists += draw_boxes(obstacles, ax=ax)
+        artists += draw_boxes_3d(obstacles, ax=ax)
     if robot is not None and len(result.joints):
         artists += draw_robot(robot, *result.joints[0], ax=ax, color="0.55", alpha=0.6)
     for T, P in _segments(result):
@@ -448,7 +445,7 @@ def animate_path(robot, scene, result, *, interval=150, max_frames=30, figsize=(
         ax2.set_aspect("equal")
         ax2.set_title(f"waypoint {i}/{n - 1}, solution {k}", fontsize=9)
         ax2.tick_params(labelsize=7)
-        draw_boxes(scene.obstacles, ax=ax3)
+        draw_boxes_3d(scene.obstacles, ax=ax3)
         draw_robot(robot, *result.joints[i], ax=ax3, color=col, lw_per_metre=60)
         ax3.plot(*P[: i + 1].T, color=col, lw=1.5)
         ax3.scatter(*scene.goal, s=120, marker="*", c="gold", edgecolors="k", depthshade=False)

@@ -1,3 +1,6 @@
 """ipywidgets front ends: they only wire :mod:`scara_lib` planning to
 :mod:`scara_lib.plotting`; no planning or drawing code lives here.
 """
+from .teach import *  # noqa: F401,F403  (notebook 03: teach pendant, IK explorer)
+from .floodfill import footprint_explorer, iteration_line, iteration_slider
+from .planner import *  # noqa: F401,F403  (notebooks 04-05: planner widget, cell occupancy)

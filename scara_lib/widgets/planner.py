@@ -13,7 +13,6 @@ and ``refresh()`` (redraw now).
 from __future__ import annotations
 
 import dataclasses
-import math
 
 import ipywidgets as W
 import matplotlib.pyplot as plt

@@ -1,0 +1,456 @@
+"""Drawings of the SCARA arm, its obstacles and its workspace (notebook 03).
+
+Every function takes ``ax=None`` (a new figure and axes are made when it is
+omitted; 3-D axes where the drawing is 3-D), only *draws* what the robot model
+(:class:`scara_lib.kinematics.Scara`) computes, and returns the list of
+artists it added.  Angles are radians in every argument; degrees appear only
+in titles and labels.
+
+Functions
+---------
+draw_robot          the arm in 3-D: links as thick lines, joints, end effector, frames
+draw_robot_top      the arm seen from above: each capsule's footprint
+draw_boxes_3d       obstacle boxes (frame 0) as translucent 3-D cuboids
+                    (``scara_lib.plotting.draw_boxes`` is the 2-D grid version)
+draw_boxes_top      the boxes' footprints seen from above
+draw_scene          Fig. 7/8: robot, obstacles, goal, equal aspect
+draw_workspace_top  the region reachable within the joint limits, from above
+draw_ik_solutions   both inverse-kinematics solutions of a point, side by side
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import matplotlib.pyplot as plt
+from matplotlib.colors import ListedColormap
+from matplotlib.lines import Line2D
+from matplotlib.patches import Patch, Polygon, Rectangle
+from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+
+from ..kinematics import IKReason
+
+__all__ = ["draw_robot", "draw_robot_top", "draw_boxes_3d", "draw_boxes_top",
+           "draw_scene", "draw_workspace_top", "draw_ik_solutions"]
+
+#: linewidth (points) per metre of capsule radius in the 3-D drawing
+LW_PER_METRE = 120.0
+#: colours of the frame axes x, y, z
+AXIS_COLORS = ("tab:red", "tab:green", "tab:blue")
+#: drawing order of the links (bottom to top as seen from above)
+_LINK_ORDER = ("base", "link1", "link2", "link3")
+
+
+# ---------------------------------------------------------------- axes helpers
+def _is_3d(ax) -> bool:
+    return getattr(ax, "name", "") == "3d"
+
+
+def _axes3d(ax, figsize=(7.0, 6.0)):
+    if ax is None:
+        fig = plt.figure(figsize=figsize)
+        ax = fig.add_subplot(projection="3d")
+    elif not _is_3d(ax):
+        raise ValueError("this drawing needs a 3-D axes (fig.add_subplot(projection='3d'))")
+    return ax
+
+
+def _axes2d(ax, figsize=(5.6, 5.6)):
+    if ax is None:
+        _, ax = plt.subplots(figsize=figsize)
+    elif _is_3d(ax):
+        raise ValueError("this drawing is a top view: it needs a 2-D axes")
+    return ax
+
+
+def _scalar_q(theta1, theta2, d):
+    q = tuple(float(np.asarray(v, dtype=float)) for v in (theta1, theta2, d))
+    if not all(math.isfinite(v) for v in q):
+        raise ValueError(f"configuration must be finite, got {q}")
+    return q
+
+
+def _ordered_links(segments):
+    names = [n for n in _LINK_ORDER if n in segments]
+    return names + sorted(set(segments) - set(names))
+
+
+def _set_equal_3d(ax, lo, hi):
+    """Limits ``lo``..``hi`` (3,) and a box aspect equal to the data ranges."""
+    lo, hi = np.asarray(lo, float), np.asarray(hi, float)
+    ax.set_xlim(lo[0], hi[0])
+    ax.set_ylim(lo[1], hi[1])
+    ax.set_zlim(lo[2], hi[2])
+    ax.set_box_aspect(tuple(hi - lo))
+
+
+# ---------------------------------------------------------------- the arm in 3-D
+def draw_robot(robot, theta1, theta2, d, *, ax=None, color="C0", alpha=1.0, label=None,
+               frames=False, frame_length=0.08, lw_per_metre=LW_PER_METRE,
+               ee_color="tab:red"):
+    """Draw the arm at ``(θ1, θ2, d)`` in 3-D (eqs. 2-8).
+
+    Each link's capsule (:meth:`Scara.link_segments`) is drawn as a thick line
+    whose width grows with the capsule's radius; the joints are dots and the
+    end effector (eq. 8, :meth:`Scara.fk`) an ``x``.
+
+    Parameters
+    ----------
+    robot : Scara
+    theta1, theta2 : float, radians
+    d : float, metres
+    ax : 3-D Axes, optional
+    color, alpha : the links' colour and opacity
+    label : str, optional
+        Legend label (put on the first link only).
+    frames : bool
+        Also draw the x/y/z axes (red/green/blue) of frames 0-3
+        (:meth:`Scara.frame`), ``frame_length`` metres long, numbered.
+    lw_per_metre : float
+        Line width in points per metre of radius.
+
+    Returns
+    -------
+    list of artists
+    """
+    ax = _axes3d(ax)
+    q = _scalar_q(theta1, theta2, d)
+    segs = robot.link_segments(*q)
+    artists = []
+    for i, name in enumerate(_ordered_links(segs)):
+        p0, p1, r = segs[name]
+        (ln,) = ax.plot(*np.stack([p0, p1]).T, color=color, alpha=alpha,
+                        lw=max(2.5, r * lw_per_metre), solid_capstyle="round",
+                        label=label if i == 0 else None)
+        artists.append(ln)
+    joints = [segs["link1"][0], segs["link2"][0], segs["link2"][1]] if {"link1", "link2"} <= set(segs) else []
+    if joints:
+        J = np.stack(joints)
+        artists.append(ax.scatter(J[:, 0], J[:, 1], J[:, 2], s=28, color="k", alpha=alpha,
+                                  depthshade=False, zorder=5))
+    ee = robot.fk(*q)
+    artists.append(ax.scatter([ee[0]], [ee[1]], [ee[2]], marker="X", s=80, color=ee_color,
+                              edgecolors="k", linewidths=0.5, alpha=alpha, depthshade=False,
+                              zorder=6))
+    if frames:
+        for k in range(4):
+            T = robot.frame(k, *q)
+            o = T[:3, 3]
+            for j in range(3):
+                tip = o + frame_length * T[:3, j]
+                (ln,) = ax.plot(*np.stack([o, tip]).T, color=AXIS_COLORS[j], lw=1.5)
+                artists.append(ln)
+            artists.append(ax.text(*(o + 0.25 * frame_length * (T[:3, 0] + T[:3, 1])), f"{k}",
+                                   fontsize=9, color="k"))
+    return artists
+
+
+# ---------------------------------------------------------------- the arm from above
+def _stadium(q0, q1, r, n=24):
+    """Polygon (m, 2) of the points within ``r`` of the 2-D segment q0-q1."""
+    q0, q1 = np.asarray(q0, float), np.asarray(q1, float)
+    v = q1 - q0
+    phi = math.atan2(v[1], v[0]) if np.hypot(*v) > 1e-12 else 0.0
+    a1 = phi + np.linspace(-np.pi / 2, np.pi / 2, n)
+    a0 = phi + np.linspace(np.pi / 2, 3 * np.pi / 2, n)
+    return np.concatenate([q1 + r * np.c_[np.cos(a1), np.sin(a1)],
+                           q0 + r * np.c_[np.cos(a0), np.sin(a0)]])
+
+
+def draw_robot_top(robot, theta1, theta2, d, *, ax=None, color="C0", alpha=0.55, label=None,
+                   ee_color="tab:red"):
+    """Draw the arm at ``(θ1, θ2, d)`` seen from above (the x0-y0 plane).
+
+    Each capsule is drawn as its true footprint (a circle for the vertical
+    base and quill, a rounded bar for links 1 and 2), joints as dots and the
+    end effector as an ``x``.
+
+    Returns
+    -------
+    list of artists
+    """
+    ax = _axes2d(ax)
+    q = _scalar_q(theta1, theta2, d)
+    segs = robot.link_segments(*q)
+    artists = []
+    for i, name in enumerate(_ordered_links(segs)):
+        p0, p1, r = segs[name]
+        poly = Polygon(_stadium(p0[:2], p1[:2], r), closed=True, facecolor=color, alpha=alpha,
+                       edgecolor="k", lw=0.8, label=label if i == 0 else None, zorder=3 + i)
+        ax.add_patch(poly)
+        artists.append(poly)
+    if {"link1", "link2"} <= set(segs):
+        J = np.stack([segs["link1"][0], segs["link2"][0], segs["link2"][1]])
+        (ln,) = ax.plot(J[:, 0], J[:, 1], "o-", color="k", ms=4, lw=1.0, zorder=8)
+        artists.append(ln)
+    ee = robot.fk(*q)
+    (m,) = ax.plot([ee[0]], [ee[1]], "X", color=ee_color, mec="k", mew=0.5, ms=9, zorder=9)
+    artists.append(m)
+    ax.set_aspect("equal")
+    ax.autoscale_view()
+    return artists
+
+
+# ---------------------------------------------------------------- obstacles
+def _box_faces(lo, hi):
+    x0, y0, z0 = lo
+    x1, y1, z1 = hi
+    v = np.array([[x0, y0, z0], [x1, y0, z0], [x1, y1, z0], [x0, y1, z0],
+                  [x0, y0, z1], [x1, y0, z1], [x1, y1, z1], [x0, y1, z1]])
+    idx = [(0, 1, 2, 3), (4, 5, 6, 7), (0, 1, 5, 4), (1, 2, 6, 5), (2, 3, 7, 6), (3, 0, 4, 7)]
+    return [v[list(f)] for f in idx]
+
+
+def draw_boxes_3d(boxes, *, ax=None, color="0.35", alpha=0.35, edgecolor="k", labels=False):
+    """Draw obstacle boxes (frame 0, eq. 9) as translucent cuboids.
+
+    Parameters
+    ----------
+    boxes : iterable of Box (anything with ``lo``, ``hi`` and optionally ``name``)
+    ax : 3-D Axes, optional
+    labels : bool
+        Write each box's name above it.
+
+    Returns
+    -------
+    list of artists (one Poly3DCollection per box, plus the labels)
+    """
+    ax = _axes3d(ax)
+    artists = []
+    corners = []
+    for b in boxes:
+        lo, hi = np.asarray(b.lo, float), np.asarray(b.hi, float)
+        pc = Poly3DCollection(_box_faces(lo, hi), facecolor=color, alpha=alpha,
+                              edgecolor=edgecolor, linewidths=0.6)
+        ax.add_collection3d(pc)
+        artists.append(pc)
+        corners += [lo, hi]
+        if labels and getattr(b, "name", ""):
+            artists.append(ax.text((lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, hi[2] + 0.02,
+                                   b.name, fontsize=8, ha="center"))
+    if corners:
+        C = np.stack(corners)
+        ax.auto_scale_xyz(C[:, 0], C[:, 1], C[:, 2], had_data=True)
+    return artists
+
+
+def draw_boxes_top(boxes, *, ax=None, color="0.35", alpha=0.45, labels=True):
+    """Draw the footprints of obstacle boxes seen from above (hatched rectangles).
+
+    Returns
+    -------
+    list of artists
+    """
+    ax = _axes2d(ax)
+    artists = []
+    for b in boxes:
+        lo, hi = b.lo, b.hi
+        r = Rectangle((lo[0], lo[1]), hi[0] - lo[0], hi[1] - lo[1], facecolor=color, alpha=alpha,
+                      edgecolor="k", hatch="//", lw=0.8, zorder=2)
+        ax.add_patch(r)
+        artists.append(r)
+        if labels and getattr(b, "name", ""):
+            artists.append(ax.text((lo[0] + hi[0]) / 2, hi[1] + 0.01, b.name, fontsize=8,
+                                   ha="center", va="bottom", zorder=10))
+    ax.autoscale_view()
+    return artists
+
+
+# ---------------------------------------------------------------- Fig. 7 / 8
+def draw_scene(robot, scene, *, ax=None, q=None, frames=False, labels=True, shadow=True,
+               view=(22, -50)):
+    """The operating environment like the paper's Fig. 8.
+
+    The robot at the scene's start configuration (or ``q``), the obstacle
+    boxes, the end effector (red ``x``) and the goal (green star); equal
+    aspect (the box aspect follows the data ranges).
+
+    Parameters
+    ----------
+    robot : Scara
+    scene : Scene
+    ax : 3-D Axes, optional
+    q : (θ1, θ2, d), optional
+        Radians and metres; default ``scene.start``.
+    frames : bool
+        Also draw frames 0-3 (Fig. 7).
+    labels : bool
+        Write the obstacles' names.
+    shadow : bool
+        Draw the arm's footprint on the floor (grey) and a dotted drop line
+        from the end effector, which makes depth easier to read.
+    view : (elevation, azimuth) in degrees, or None to keep the axes' view
+        The drawing uses an orthographic projection.
+
+    Returns
+    -------
+    list of artists
+    """
+    ax = _axes3d(ax)
+    q = _scalar_q(*(scene.start if q is None else q))
+    artists = draw_boxes_3d(scene.obstacles, ax=ax, labels=labels)
+    artists += draw_robot(robot, *q, ax=ax, label=robot.name, frames=frames)
+    if shadow:   # the arm's footprint on the floor, to read depth
+        for p0, p1, r in robot.link_segments(*q).values():
+            (ln,) = ax.plot([p0[0], p1[0]], [p0[1], p1[1]], [0.0, 0.0], color="0.6",
+                            lw=max(2.5, r * LW_PER_METRE), alpha=0.5, solid_capstyle="round")
+            artists.append(ln)
+        ee = robot.fk(*q)
+        (ln,) = ax.plot([ee[0], ee[0]], [ee[1], ee[1]], [0.0, ee[2]], ":", color="tab:red", lw=1)
+        artists.append(ln)
+    g = np.asarray(scene.goal, float)
+    artists.append(ax.scatter([g[0]], [g[1]], [g[2]], marker="*", s=260, color="limegreen",
+                              edgecolors="k", linewidths=0.6, depthshade=False, label="goal",
+                              zorder=7))
+    # limits: everything drawn, padded; the floor z = 0 included
+    pts = [g]
+    for p0, p1, r in robot.link_segments(*q).values():
+        pts += [np.asarray(p0) - r, np.asarray(p0) + r, np.asarray(p1) - r, np.asarray(p1) + r]
+    for b in scene.obstacles:
+        pts += [np.asarray(b.lo, float), np.asarray(b.hi, float)]
+    P = np.stack(pts)
+    lo, hi = P.min(axis=0) - 0.05, P.max(axis=0) + 0.05
+    lo[2] = 0.0                                   # the floor (frame 0's x-y plane)
+    _set_equal_3d(ax, lo, hi)
+    ax.set_proj_type("ortho")
+    if view is not None:
+        ax.view_init(elev=view[0], azim=view[1])
+    ax.set_xlabel("x0 (m)")
+    ax.set_ylabel("y0 (m)")
+    ax.set_zlabel("z0 (m)")
+    handles = [Line2D([], [], color="C0", lw=4, label=robot.name),
+               Line2D([], [], marker="X", ls="", color="tab:red", mec="k", label="end effector"),
+               Line2D([], [], marker="*", ls="", ms=12, color="limegreen", mec="k", label="goal"),
+               Patch(facecolor="0.35", alpha=0.35, edgecolor="k", label="obstacles")]
+    artists.append(ax.legend(handles=handles, loc="upper left", fontsize=8))
+    return artists
+
+
+# ---------------------------------------------------------------- workspace from above
+def _workspace_boundary(robot, ax, n=181, color="0.25"):
+    """Boundary curves of the reachable area: each joint at each of its limits
+    while the other sweeps, and the fully stretched arm (θ2 = 0)."""
+    t1 = np.linspace(*robot.theta1_limits, n)
+    t2 = np.linspace(*robot.theta2_limits, n)
+    d0 = robot.d_limits[0]
+    curves = [robot.fk(robot.theta1_limits[0], t2, d0), robot.fk(robot.theta1_limits[1], t2, d0),
+              robot.fk(t1, robot.theta2_limits[0], d0), robot.fk(t1, robot.theta2_limits[1], d0)]
+    if robot.within(0.0, robot.theta2_limits):
+        curves.append(robot.fk(t1, 0.0, d0))
+    out = []
+    for P in curves:
+        (ln,) = ax.plot(P[:, 0], P[:, 1], color=color, lw=0.9, zorder=2)
+        out.append(ln)
+    return out
+
+
+def _solution_count(robot, n):
+    """Grid (n, n) over the square of the reach: how many IK solutions respect
+    the θ1 and θ2 limits (the height is taken inside the stroke)."""
+    R = robot.reach()[1] * 1.05
+    xs = np.linspace(-R, R, n)
+    X, Y = np.meshgrid(xs, xs)
+    z = robot.fk(0.0, 0.0, float(np.mean(robot.d_limits)))[2]
+    q, valid, reason = robot.ik(X, Y, z)
+    ok = valid | (reason == IKReason.D_LIMIT)
+    # where θ2 = 0 or π the two solutions are the same configuration: count it once
+    same = np.all(np.isclose(q[0], q[1], atol=1e-9), axis=-1) & ok[0]
+    count = ok.sum(axis=0) - same
+    return (-R, R), count
+
+
+def draw_workspace_top(robot, *, ax=None, scene=None, q=None, n=301, title=True):
+    """The workspace seen from above.
+
+    The area the end effector reaches within the θ1 and θ2 limits, shaded by
+    how many of the two IK solutions (eq. 23) are allowed there (light: one
+    elbow, dark: both), with its boundary curves (each joint at a limit, from
+    :meth:`Scara.fk`); the obstacles' footprints and the goal when ``scene``
+    is given; the arm from above at ``q`` (default ``scene.start``; no arm if
+    both are None).  Equal aspect.
+
+    Returns
+    -------
+    list of artists
+    """
+    ax = _axes2d(ax)
+    (lo, hi), count = _solution_count(robot, n)
+    cmap = ListedColormap(["#cfe3f5", "#7fb2de"])
+    shown = np.ma.masked_equal(count, 0)
+    artists = [ax.imshow(shown, origin="lower", extent=(lo, hi, lo, hi), cmap=cmap, vmin=1, vmax=2,
+                         interpolation="nearest", zorder=0)]
+    artists += _workspace_boundary(robot, ax)
+    (base,) = ax.plot([0], [0], "+", color="k", ms=10, zorder=3)
+    artists.append(base)
+    handles = [Patch(color="#cfe3f5", label="one elbow"), Patch(color="#7fb2de", label="both elbows")]
+    if scene is not None:
+        artists += draw_boxes_top(scene.obstacles, ax=ax)
+        g = scene.goal
+        (gs,) = ax.plot([g[0]], [g[1]], "*", color="limegreen", mec="k", ms=15, zorder=10)
+        artists.append(gs)
+        handles.append(Line2D([], [], marker="*", ls="", ms=12, color="limegreen", mec="k", label="goal"))
+        if q is None:
+            q = scene.start
+    if q is not None:
+        artists += draw_robot_top(robot, *q, ax=ax)
+    ax.set_xlim(lo, hi)
+    ax.set_ylim(lo, hi)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x0 (m)")
+    ax.set_ylabel("y0 (m)")
+    if title:
+        artists.append(ax.set_title(f"{robot.name}: workspace from above"))
+    artists.append(ax.legend(handles=handles, loc="lower left", fontsize=8))
+    return artists
+
+
+# ---------------------------------------------------------------- both IK solutions
+def draw_ik_solutions(robot, point, *, axes=None, figsize=(10.5, 5.0)):
+    """Both inverse-kinematics solutions of ``point`` (eq. 23), side by side, from above.
+
+    Each axes shows the workspace boundary, the target (black ``+``) and the
+    arm of one solution, titled ``"solution k (θ2 = ..°)"``; an invalid
+    solution is drawn in red and its title (red) ends with the reason
+    (:attr:`IKReason.label`).
+
+    Parameters
+    ----------
+    robot : Scara
+    point : (x, y, z), frame 0, metres
+    axes : two 2-D Axes, optional
+
+    Returns
+    -------
+    list of artists
+    """
+    if axes is None:
+        _, axes = plt.subplots(1, 2, figsize=figsize)
+    axes = list(np.ravel(axes))
+    if len(axes) != 2 or any(_is_3d(a) for a in axes):
+        raise ValueError("draw_ik_solutions needs two 2-D axes")
+    p = np.asarray(point, dtype=float).reshape(3)
+    q, valid, reason = robot.ik(*p)
+    R = robot.reach()[1] * 1.1
+    artists = []
+    for k, ax in enumerate(axes):
+        artists += _workspace_boundary(robot, ax)
+        qk = q[k]
+        ok = bool(valid[k])
+        if np.all(np.isfinite(qk)):
+            artists += draw_robot_top(robot, *qk, ax=ax, color="C0" if ok else "tab:red",
+                                      alpha=0.55 if ok else 0.35)
+            t2 = f"{math.degrees(qk[1]):+.1f}°"
+        else:
+            t2 = "n/a"
+        (tp,) = ax.plot([p[0]], [p[1]], "+", color="k", ms=16, mew=2, zorder=12)
+        artists.append(tp)
+        title = f"solution {k + 1} (θ2 = {t2})"
+        if not ok:
+            title += f" — {IKReason(int(reason[k])).label}"
+        artists.append(ax.set_title(title, color="k" if ok else "tab:red"))
+        ax.set_xlim(-R, R)
+        ax.set_ylim(-R, R)
+        ax.set_aspect("equal")
+        ax.set_xlabel("x0 (m)")
+        ax.set_ylabel("y0 (m)")
+    return artists
