@@ -195,7 +195,7 @@ def test_teach_widget_sliders(cobra, scene):
     assert w.last_text == _fk_line(cobra, -60.0, 70.0, 0.10, 1)
 
 
-def test_teach_widget_prints_fk_line(cobra, capsys):
+def test_teach_widget_prints_fk_line(cobra):
     w = teach_widget(cobra)
     w.children[0].value = 30.0
     w.children[1].value = -45.0
@@ -203,8 +203,10 @@ def test_teach_widget_prints_fk_line(cobra, capsys):
     expected = _fk_line(cobra, 30.0, -45.0, 0.05, 2)
     assert w.last_text == expected
     assert w.last_text == "end effector: x = +0.5471 m, y = +0.0913 m, z = +0.3370 m  (solution 2)"
-    # outside a kernel the Output widget does not capture: the line goes to stdout
-    assert expected in capsys.readouterr().out
+    # the Output shows exactly the line and one PNG (set as widget state, see widgets/_output.py)
+    stream, image = w.children[3].outputs
+    assert stream["text"] == expected + "\n"
+    assert image["data"]["image/png"].startswith("iVBOR")       # base64 of a PNG header
     assert plt.get_fignums() == []          # old figures are closed
 
 

@@ -13,6 +13,7 @@ import numpy as np
 from ..floodfill import WallMaze, flood_fill
 from ..plotting.grids import draw_footprint, draw_matrix
 from ..worlds import FOOTPRINTS, list_worlds, load_world, place_robot
+from ._output import guarded, show_in
 
 __all__ = ["iteration_line", "iteration_slider", "footprint_explorer"]
 
@@ -65,13 +66,17 @@ def iteration_slider(world, *, reference=None, connectivity=1, figsize=None, des
     slider = widgets.IntSlider(value=0, min=0, max=result.n_steps, step=1,
                                description=description, continuous_update=False)
 
-    def show(k):
-        print(iteration_line(result, k))
+    out = widgets.Output()
+
+    @guarded(out)
+    def show(_change=None):
+        k = slider.value
         fig, ax = plt.subplots(figsize=figsize)
         _draw_state(result, k, walls=walls, ax=ax)
-        plt.show()
+        show_in(out, iteration_line(result, k), fig)
 
-    out = widgets.interactive_output(show, {"k": slider})
+    slider.observe(show, names="value")
+    show()
     box = widgets.VBox([slider, out])
     box.result = result
     return box
@@ -130,20 +135,20 @@ def footprint_explorer(worlds=None, footprints=None, *, figsize=(5.5, 6.0)):
         k_sl.value = min(k_sl.value, k_sl.max)
         redraw()
 
+    @guarded(out)
     def redraw(*_):
         res = state["result"]
-        with out:
-            out.clear_output(wait=True)
-            if state["error"]:
-                print(f"robot does not fit: {state['error']}; using the world's own robot")
-            fp = "point" if len(res.footprint) == 1 else f"{len(res.footprint)} cells"
-            outcome = (f"destination reached after {res.iterations} iterations" if res.reached
-                       else f"destination unreachable ({res.n_reached} cells reached)")
-            print(f"{w_dd.value}, {f_dd.value} ({fp}), reference {res.reference}: {outcome}")
-            print(iteration_line(res, k_sl.value))
-            fig, ax = plt.subplots(figsize=figsize)
-            _draw_state(res, k_sl.value, ax=ax)
-            plt.show()
+        lines = []
+        if state["error"]:
+            lines.append(f"robot does not fit: {state['error']}; using the world's own robot")
+        fp = "point" if len(res.footprint) == 1 else f"{len(res.footprint)} cells"
+        outcome = (f"destination reached after {res.iterations} iterations" if res.reached
+                   else f"destination unreachable ({res.n_reached} cells reached)")
+        lines.append(f"{w_dd.value}, {f_dd.value} ({fp}), reference {res.reference}: {outcome}")
+        lines.append(iteration_line(res, k_sl.value))
+        fig, ax = plt.subplots(figsize=figsize)
+        _draw_state(res, k_sl.value, ax=ax)
+        show_in(out, "\n".join(lines), fig)
 
     w_dd.observe(rebuild_world, names="value")
     f_dd.observe(rebuild_world, names="value")

@@ -20,7 +20,8 @@ import matplotlib.pyplot as plt
 from ..occupancy import link_occupancy
 from ..planner import discretize, plan
 from ..plotting.planner import draw_occupied_cells, draw_path_3d, draw_path_top
-from .teach import _SLIDER, _show
+from ._output import guarded, show_in
+from .teach import _SLIDER
 
 __all__ = ["planner_widget", "planner_text", "cell_widget", "CELL_SIZES"]
 
@@ -93,7 +94,6 @@ def planner_widget(robot, scene):
                                       style={"description_width": "70px"})
     out = W.Output()
     box = W.VBox(list(sliders.values()) + [out])
-    state = {}
 
     def current_scene():
         obstacles = list(scene.obstacles)
@@ -102,6 +102,7 @@ def planner_widget(robot, scene):
         return dataclasses.replace(scene, obstacles=tuple(obstacles), cell_size=float(sliders["cell_size"].value),
                                    goal=(sliders["goal_x"].value, sliders["goal_y"].value, sliders["goal_z"].value))
 
+    @guarded(out)
     def refresh(_change=None):
         sc = None
         try:
@@ -120,7 +121,7 @@ def planner_widget(robot, scene):
             draw_path_3d(result, ax=ax_3d, obstacles=sc.obstacles, robot=robot)
             fig.tight_layout()
         box.last_text, box.last_result = text, result
-        _show(out, state, fig, text)
+        show_in(out, text, fig)
 
     for s in sliders.values():
         s.observe(refresh, names="value")
@@ -151,8 +152,8 @@ def cell_widget(robot, scene):
                for k, v, n in zip("fch", g, (F, C, H))}
     out = W.Output()
     box = W.VBox(list(sliders.values()) + [out])
-    state = {}
 
+    @guarded(out)
     def refresh(_change=None):
         cell = tuple(int(sliders[k].value) for k in "fch")
         occ = [link_occupancy(robot, ws.grid, ws.obstacles, cell, k) for k in (1, 2)]
@@ -165,7 +166,7 @@ def cell_widget(robot, scene):
             draw_occupied_cells(robot, ws.grid, ws.obstacles, cell, k, ax=ax)
         fig.tight_layout()
         box.last_text, box.last_result = text, occ
-        _show(out, state, fig, text)
+        show_in(out, text, fig)
 
     for s in sliders.values():
         s.observe(refresh, names="value")

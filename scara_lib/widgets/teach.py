@@ -18,13 +18,14 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from ..kinematics import IKReason, solution_of
+from ._output import guarded, show_in
 from ..plotting.robot import (draw_ik_solutions, draw_robot, draw_scene,
                               draw_workspace_top)
 
 __all__ = ["teach_widget", "ik_widget", "fk_text", "ik_text"]
 
-_SLIDER = dict(continuous_update=False, style={"description_width": "70px"},
-               layout=W.Layout(width="420px"))
+_SLIDER = dict(continuous_update=False, style={"description_width": "110px"},
+               layout=W.Layout(width="480px"))
 
 
 def fk_text(robot, theta1, theta2, d) -> str:
@@ -58,19 +59,6 @@ def _deg_slider(desc, limits, value):
                          description=desc, readout_format=".1f", **_SLIDER)
 
 
-def _show(out, state, fig, text):
-    """Replace the Output's content by ``text`` and ``fig``; close the old figure."""
-    with out:
-        out.clear_output(wait=True)
-        print(text)
-        plt.show()
-    old = state.get("fig")
-    if old is not None and old is not fig:
-        plt.close(old)
-    plt.close(fig)          # displayed (inline backend) or not: never keep it open
-    state["fig"] = fig
-
-
 def teach_widget(robot, scene=None):
     """Sliders for θ1, θ2 (degrees) and d (metres) that move the arm.
 
@@ -101,8 +89,8 @@ def teach_widget(robot, scene=None):
                        readout_format=".3f", **_SLIDER)
     out = W.Output()
     box = W.VBox([s1, s2, s3, out])
-    state = {}
 
+    @guarded(out)
     def refresh(_change=None):
         q = (math.radians(s1.value), math.radians(s2.value), float(s3.value))
         text = fk_text(robot, *q)
@@ -123,7 +111,7 @@ def teach_widget(robot, scene=None):
             ax_3d.set_proj_type("ortho")
         fig.tight_layout()
         box.last_text = text
-        _show(out, state, fig, text)
+        show_in(out, text, fig)
 
     for s in (s1, s2, s3):
         s.observe(refresh, names="value")
@@ -164,8 +152,8 @@ def ik_widget(robot, point=None):
                        **_SLIDER)
     out = W.Output()
     box = W.VBox([sx, sy, sz, out])
-    state = {}
 
+    @guarded(out)
     def refresh(_change=None):
         target = (float(sx.value), float(sy.value), float(sz.value))
         text = ik_text(robot, target)
@@ -173,7 +161,7 @@ def ik_widget(robot, point=None):
         draw_ik_solutions(robot, target, axes=axes)
         fig.tight_layout()
         box.last_text = text
-        _show(out, state, fig, text)
+        show_in(out, text, fig)
 
     for s in (sx, sy, sz):
         s.observe(refresh, names="value")

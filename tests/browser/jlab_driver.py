@@ -1,0 +1,293 @@
+"""Driving a notebook in JupyterLab with playwright: open, run all, move widgets, read.
+
+Everything waits explicitly (``wait_for_function`` / a short polling loop with a
+deadline); nothing relies on a fixed sleep.
+"""
+from __future__ import annotations
+
+import itertools
+import re
+import time
+from typing import Callable
+
+TIMEOUT_MS = 60_000
+_workspace_ids = itertools.count(1)
+
+# JS: the current notebook panel, or null
+_PANEL_JS = """
+(() => {
+  const p = window.jupyterapp && window.jupyterapp.shell && window.jupyterapp.shell.currentWidget;
+  return (p && p.content && p.content.widgets && p.sessionContext) ? p : null;
+})
+"""
+
+# JS: the open notebook's code cells as [{source, count}]
+_CELLS_JS = f"""
+(() => {{
+  const panel = {_PANEL_JS}();
+  if (!panel) return null;
+  return panel.content.widgets
+    .filter(c => c.model.type === 'code')
+    .map(c => ({{source: c.model.sharedModel.getSource(),
+                 count: c.model.executionCount}}));
+}})
+"""
+
+
+def _command(page, command: str) -> None:
+    """Start a JupyterLab command without awaiting its promise (``evaluate`` has no
+    timeout: a command that never settles, e.g. behind a dialog, would hang the test)."""
+    page.evaluate("(cmd) => { window.jupyterapp.commands.execute(cmd); }", command)
+
+
+def open_notebook(page, server, name: str) -> None:
+    """Open ``name`` in a fresh, empty workspace and wait for its kernel to be idle."""
+    ws = f"browser-test-{next(_workspace_ids)}"
+    page.goto(server.url(f"/lab/workspaces/{ws}/tree/{name}"), wait_until="domcontentloaded")
+    page.wait_for_function(f"() => {_PANEL_JS}() !== null", timeout=TIMEOUT_MS)
+    page.locator(".jp-Notebook").first.wait_for(state="visible", timeout=TIMEOUT_MS)
+    wait_kernel_idle(page)
+
+
+def wait_kernel_idle(page, timeout: float = TIMEOUT_MS / 1000) -> None:
+    """Wait until the notebook's kernel runs and is idle.
+
+    The toolbar's ``.jp-Notebook-ExecutionIndicator`` says ``idle`` already *before*
+    a kernel exists, so the session itself is asked too.  A "Select Kernel" dialog
+    (JupyterLab shows it when the kernel specs arrive late) is accepted: its
+    preselected choice is the notebook's own kernel, the venv's python3.
+    """
+    def state():
+        st = page.evaluate(f"""() => {{
+          const p = {_PANEL_JS}();
+          const k = p && p.sessionContext.session && p.sessionContext.session.kernel;
+          const dlg = document.querySelector('.jp-Dialog');
+          const ind = document.querySelector('.jp-Notebook-ExecutionIndicator[data-status="idle"]');
+          return {{ready: !!(p && p.sessionContext.isReady), kernel: k ? k.name : null,
+                   status: k ? k.status : null, indicator: ind !== null,
+                   dialog: dlg ? dlg.innerText : null}};
+        }}""")
+        if st["dialog"] and "Select Kernel" in st["dialog"]:
+            page.locator(".jp-Dialog .jp-mod-accept").click()
+        return (st["ready"] and st["status"] == "idle" and st["indicator"]
+                and not st["dialog"]), st
+    wait_until(state, "an idle kernel", timeout=timeout, poll=0.1)
+
+
+def run_all(page) -> None:
+    """Clear the stored outputs, run all cells, wait until every code cell has run.
+
+    Clearing first matters: the stored notebook already carries execution counts and
+    outputs, which would satisfy the wait (and the checks) before anything ran.
+    Stops waiting early when a cell shows an error (run-all stops there), so the
+    error assertions can report it.
+    """
+    _command(page, "notebook:clear-all-cell-outputs")
+    page.wait_for_function(
+        f"() => {_CELLS_JS}().every(c => c.count === null)", timeout=TIMEOUT_MS)
+    _command(page, "notebook:run-all-cells")
+    page.wait_for_function(
+        f"""() => {{
+          const cells = {_CELLS_JS}();
+          const done = cells.filter(c => c.source.trim() !== '').every(c => c.count !== null);
+          const p = {_PANEL_JS}();
+          const k = p.sessionContext.session && p.sessionContext.session.kernel;
+          const idle = k && k.status === 'idle' && document.querySelector(
+              '.jp-Notebook-ExecutionIndicator[data-status="idle"]') !== null;
+          const err = document.querySelector('.jp-Notebook .jp-OutputArea-output[data-mime-type="application/vnd.jupyter.stderr"]');
+          const failed = err !== null && /Traceback|Error/.test(err.textContent);
+          return idle && (done || failed);
+        }}""", timeout=TIMEOUT_MS)
+
+
+def error_outputs(page) -> list[str]:
+    """Texts of outputs that show an error: stderr with Traceback/Error, or any Traceback."""
+    return page.evaluate("""() => {
+      const found = [];
+      for (const el of document.querySelectorAll(
+            '.jp-Notebook .jp-OutputArea-output[data-mime-type="application/vnd.jupyter.stderr"]')) {
+        if (/Traceback|Error/.test(el.textContent)) found.push(el.textContent);
+      }
+      for (const el of document.querySelectorAll(
+            '.jp-Notebook .jp-OutputArea-output, .jp-Notebook .widget-output')) {
+        if (/Traceback/.test(el.textContent) && !found.includes(el.textContent))
+          found.push(el.textContent);
+      }
+      // a widget that failed to render shows this instead of the widget
+      for (const el of document.querySelectorAll('.jp-Notebook .jp-RenderedText')) {
+        if (/Error displaying widget|Error rendering/.test(el.textContent)) found.push(el.textContent);
+      }
+      return found;
+    }""")
+
+
+def assert_no_errors(page) -> None:
+    errs = error_outputs(page)
+    assert not errs, "the notebook shows errors:\n" + "\n----\n".join(e[:3000] for e in errs)
+
+
+def not_run_cells(page) -> list[str]:
+    cells = page.evaluate(_CELLS_JS) or []
+    return [c["source"][:80] for c in cells if c["source"].strip() and c["count"] is None]
+
+
+# --------------------------------------------------------------------------- widgets
+def _page_of(scope):
+    """The page of a locator (``has=`` locators must be built from the page)."""
+    from playwright.sync_api import Locator
+    return scope.page if isinstance(scope, Locator) else scope
+
+
+def slider(scope, label: str):
+    """The ``.widget-slider`` inside ``scope`` (a page or a cell) whose description is
+    ``label`` (exactly one)."""
+    loc = scope.locator(".widget-slider").filter(
+        has=_page_of(scope).locator(".widget-label", has_text=re.compile(rf"^\s*{re.escape(label)}\s*$")))
+    loc.first.wait_for(state="visible", timeout=TIMEOUT_MS)
+    n = loc.count()
+    assert n == 1, f"expected one slider labelled {label!r}, found {n}"
+    return loc
+
+
+def slider_labels(page) -> list[str]:
+    return page.locator(".widget-slider .widget-label").all_inner_texts()
+
+
+def cell_of(page, widget):
+    """The notebook cell that contains ``widget`` (a locator)."""
+    return page.locator(".jp-Cell").filter(has=widget)
+
+
+def press(slider_loc, key: str, times: int = 1) -> None:
+    """Focus the slider's handle and press ``key`` (ArrowRight, ArrowLeft, PageUp, ...)."""
+    handle = slider_loc.locator(".noUi-handle[role=slider]")
+    handle.focus()
+    for _ in range(times):
+        handle.press(key)
+
+
+def type_value(slider_loc, value) -> None:
+    """Type ``value`` into the slider's readout and press Enter, as a student would."""
+    readout = slider_loc.locator(".widget-readout")
+    readout.dblclick()
+    readout.press("Control+A")
+    readout.press_sequentially(str(value))
+    readout.press("Enter")
+
+
+def readout(slider_loc) -> str:
+    """The readout's text, with the typographic minus (U+2212) of d3-format as ``-``."""
+    return slider_loc.locator(".widget-readout").inner_text().strip().replace("\u2212", "-")
+
+
+def handle_value(slider_loc) -> str:
+    """The value noUiSlider reports on the handle (aria-valuenow)."""
+    return slider_loc.locator(".noUi-handle[role=slider]").get_attribute("aria-valuenow")
+
+
+def output_text(scope) -> str:
+    """All printed text of the ``.widget-output`` areas inside ``scope``."""
+    return "\n".join(scope.locator(".widget-output .jp-RenderedText pre").all_inner_texts())
+
+
+def output_images(scope) -> int:
+    return scope.locator(".widget-output .jp-RenderedImage img").count()
+
+
+def wait_until(fn: Callable[[], object], what: str, timeout: float = 60.0, poll: float = 0.05):
+    """Call ``fn`` until it returns something truthy; fail with ``what`` and its last value.
+
+    ``fn`` may return ``(ok, detail)``; ``detail`` is shown on timeout.
+    """
+    deadline = time.monotonic() + timeout
+    detail = None
+    while True:
+        res = fn()
+        if isinstance(res, tuple):
+            ok, detail = res
+        else:
+            ok, detail = res, res
+        if ok:
+            return detail
+        if time.monotonic() > deadline:
+            raise AssertionError(f"timed out after {timeout:.0f} s waiting for {what}; "
+                                 f"last seen:\n{detail}")
+        time.sleep(poll)
+
+
+def screenshot(page, path) -> None:
+    page.screenshot(path=str(path), full_page=True)
+
+
+def cell_with_source(page, text: str):
+    """The notebook cell (locator) whose source contains ``text`` (exactly one)."""
+    idx = page.evaluate(f"""(text) => {{
+      const p = {_PANEL_JS}();
+      return p.content.widgets.map((c, i) => [i, c.model.sharedModel.getSource()])
+              .filter(([i, s]) => s.includes(text)).map(([i, s]) => i);
+    }}""", text)
+    assert len(idx) == 1, f"expected one cell containing {text!r}, found cells {idx}"
+    return page.locator(".jp-Notebook .jp-Cell").nth(idx[0])
+
+
+def dropdown(scope, label: str):
+    """The ``<select>`` of the ipywidgets Dropdown labelled ``label`` inside ``scope``."""
+    loc = scope.locator(".widget-dropdown").filter(
+        has=_page_of(scope).locator(".widget-label", has_text=re.compile(rf"^\s*{re.escape(label)}\s*$")))
+    loc.first.wait_for(state="visible", timeout=TIMEOUT_MS)
+    assert loc.count() == 1, f"expected one dropdown labelled {label!r}, found {loc.count()}"
+    return loc.locator("select")
+
+
+def image_srcs(scope) -> list[str]:
+    return [img.get_attribute("src") or "" for img in
+            scope.locator(".widget-output .jp-RenderedImage img").all()]
+
+
+def output_mimes(scope) -> list[str]:
+    """The mime types of the outputs inside the ``.widget-output`` areas of ``scope``
+    (for failure messages: what is shown instead of the expected text + picture)."""
+    return scope.locator(".widget-output .jp-OutputArea-output").evaluate_all(
+        "els => els.map(e => e.dataset.mimeType || e.className)")
+
+
+def log_console_text(page) -> str:
+    """Open JupyterLab's log console for the current notebook and return its text.
+
+    Kernel output that belongs to no cell lands there and nowhere else, notably the
+    traceback of an exception raised in a widget's ``observe`` callback (only an
+    ``interact`` / ``interactive_output`` callback shows it in the widget's Output).
+    Call this last: the log console panel takes the focus.
+    """
+    _command(page, "logconsole:open")
+    panel = page.locator(".jp-LogConsolePanel")
+    panel.first.wait_for(state="visible", timeout=TIMEOUT_MS)
+    # the entries are rendered right away; wait for the level selector = panel ready
+    page.locator(".jp-LogConsolePanel .jp-LogConsole, .jp-LogConsolePanel .jp-OutputArea, "
+                 ".jp-LogConsolePanel .jp-LogConsoleListPlaceholder").first.wait_for(
+        state="attached", timeout=TIMEOUT_MS)
+    entries = page.locator(".jp-LogConsolePanel .jp-OutputArea-output").evaluate_all(
+        "els => els.map(e => `[${e.dataset.mimeType || 'output'}] ${e.textContent.trim().slice(0, 2000)}`)")
+    return "\n".join(entries)
+
+
+def wait_changed(scope, before: str, what: str) -> str:
+    """Wait until the printed text in ``scope`` differs from ``before`` and one picture
+    is shown (a change settled); return the new text."""
+    def check():
+        text = output_text(scope)
+        return text != before and output_images(scope) == 1, (
+            f"outputs {output_mimes(scope)}; text {text!r}")
+    wait_until(check, what)
+    return output_text(scope)
+
+
+def log_console_count(page) -> int | None:
+    """The number of log console messages shown in the status bar, None if absent."""
+    txt = page.evaluate("""() => {
+      const el = document.querySelector('.jp-LogConsoleStatusItem');
+      return el ? el.textContent : null; }""")
+    if txt is None:
+        return None
+    m = re.search(r"\d+", txt)
+    return int(m.group()) if m else 0

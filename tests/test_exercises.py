@@ -1,0 +1,577 @@
+"""Tests of the exercise self-checks (scara_lib.exercises).
+
+Each checker must pass a right solution (the one in the notebooks) and fail
+deliberately wrong ones, with a report that names the failing case; an exception in
+the student's code is reported with its line, never raised; a stub that raises
+NotImplementedError gets the "not implemented yet" report.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+import sympy as sp
+
+from scara_lib import IKReason, exercises as ex
+from scara_lib import symbolic as S
+
+
+# =============================================================== right solutions (as in the notebooks)
+def neighbours(cell, shape, connectivity=1):
+    r, c = cell
+    out = []
+    for dr in (-1, 0, 1):
+        for dc in (-1, 0, 1):
+            n_moved = abs(dr) + abs(dc)
+            if 0 < n_moved <= connectivity and 0 <= r + dr < shape[0] and 0 <= c + dc < shape[1]:
+                out.append((r + dr, c + dc))
+    return out
+
+
+def iteration_counts(world):
+    from scara_lib.floodfill import flood_fill
+    return flood_fill(world, connectivity=1).iterations, flood_fill(world, connectivity=2).iterations
+
+
+def backtrack(values, end, iterations):
+    path = [tuple(end)]
+    for v in range(iterations - 1, 0, -1):
+        r, c = path[-1]
+        for nr, nc in ((r - 1, c), (r, c - 1), (r, c + 1), (r + 1, c)):
+            if 0 <= nr < values.shape[0] and 0 <= nc < values.shape[1] and values[nr, nc] == v:
+                path.append((nr, nc))
+                break
+    r, c = path[-1]
+    for nr, nc in ((r - 1, c), (r, c - 1), (r, c + 1), (r + 1, c)):
+        if 0 <= nr < values.shape[0] and 0 <= nc < values.shape[1] and values[nr, nc] == -2:
+            path.append((nr, nc))
+            break
+    return path[::-1]
+
+
+def fill(world):
+    values = world.copy()
+    variable = 0
+    reached = False
+    while not reached:
+        wanted = -2 if variable == 0 else variable
+        located = [tuple(c) for c in np.argwhere(values == wanted)]
+        if not located:
+            break
+        for r, c in located:
+            for nr, nc in neighbours((r, c), values.shape):
+                if values[nr, nc] == 0:
+                    values[nr, nc] = variable + 1
+                elif values[nr, nc] == -3:
+                    reached = True
+        variable += 1
+    return values
+
+
+def footprint_of(world):
+    robot = [tuple(int(v) for v in c) for c in np.argwhere(world == -2)]
+    ref = robot[0]
+    return ref, [(r - ref[0], c - ref[1]) for r, c in robot]
+
+
+def is_markable(world, footprint, cell):
+    for dr, dc in footprint:
+        r, c = cell[0] + dr, cell[1] + dc
+        if not (0 <= r < world.shape[0] and 0 <= c < world.shape[1]) or world[r, c] == -1:
+            return False
+    return True
+
+
+def footprint_fill(world):
+    ref, footprint = footprint_of(world)
+    values = world.copy()
+    values[values == -2] = 0
+    values[ref] = -2
+    variable, reached = 0, False
+    while not reached:
+        wanted = -2 if variable == 0 else variable
+        located = [tuple(c) for c in np.argwhere(values == wanted)]
+        if not located:
+            break
+        for cell in located:
+            for n in neighbours(cell, values.shape):
+                if not is_markable(world, footprint, n):
+                    continue
+                if values[n] == 0:
+                    values[n] = variable + 1
+                if values[n] in (0, variable + 1, -3) and any(
+                        world[n[0] + dr, n[1] + dc] == -3 for dr, dc in footprint):
+                    reached = True
+        variable += 1
+    return values, (variable if reached else None)
+
+
+def arrival_solution(theta2_deg):
+    return 1 if theta2_deg % 360.0 <= 180.0 else 2
+
+
+def derive_T2():
+    return S.rot_z(S.theta1) * S.trans(S.a, 0, S.b) * S.rot_z(S.theta2)
+
+
+def ik_branch(robot, x, y, z, solution):
+    a, c = robot.a, robot.c
+    D = (x * x + y * y - a * a - c * c) / (2 * a * c)
+    d = robot.b - robot.e - z
+    if not -1 - 1e-9 <= D <= 1 + 1e-9:
+        return math.nan, math.nan, d, IKReason.OUT_OF_REACH
+    theta2 = math.acos(max(-1.0, min(1.0, D))) * (1 if solution == 1 else -1)
+    k1, k2 = a + c * math.cos(theta2), c * math.sin(theta2)
+    theta1 = math.atan2(k1 * y - k2 * x, k1 * x + k2 * y)
+    for value, (lo, hi), reason in ((theta1, robot.theta1_limits, IKReason.THETA1_LIMIT),
+                                    (theta2, robot.theta2_limits, IKReason.THETA2_LIMIT),
+                                    (d, robot.d_limits, IKReason.D_LIMIT)):
+        if not lo - 1e-9 <= value <= hi + 1e-9:
+            return theta1, theta2, d, reason
+    return theta1, theta2, d, IKReason.OK
+
+
+def cell_to_point(grid, f, c, h):
+    p_e = np.array([f * grid.relation, c * grid.relation, h * grid.dz, 1.0])
+    return (np.linalg.inv(grid.T0) @ p_e)[:3]
+
+
+def point_to_cell(grid, x, y, z):
+    p_e = grid.T0 @ np.array([x, y, z, 1.0])
+    return tuple(int(v) for v in np.rint(p_e[:3] / [grid.relation, grid.relation, grid.dz]))
+
+
+def in_crossover_band(theta2, band_deg=10.0):
+    band = math.radians(band_deg)
+    return abs(theta2) <= band or abs(theta2) >= math.pi - band
+
+
+def fewest_switches_path(dist, cross, start, goal):
+    """Dynamic programming forward over the values: fewest switches to every state."""
+    K, F, C, H = dist.shape
+    best = {}
+    parent = {}
+    s = (start[0] - 1, start[1], start[2], start[3])
+    best[s] = 0
+    L = int(max(dist[0][goal], dist[1][goal]))
+    for v in range(0, L + 1):
+        states = [tuple(int(x) for x in st) for st in np.argwhere(dist == v)]
+        if v > 0:
+            for st in states:
+                k, f, c, h = st
+                for df, dc, dh in ((1, 0, 0), (-1, 0, 0), (0, 1, 0), (0, -1, 0), (0, 0, 1), (0, 0, -1)):
+                    p = (k, f + df, c + dc, h + dh)
+                    if 0 <= p[1] < F and 0 <= p[2] < C and 0 <= p[3] < H and p in best \
+                            and dist[p] == v - 1 and best[p] < best.get(st, 10**9):
+                        best[st], parent[st] = best[p], p
+        for st in states:     # elbow changes at this value, both directions
+            k, f, c, h = st
+            o = (1 - k, f, c, h)
+            if cross[f, c] and dist[o] == v and o in best and best[o] + 1 < best.get(st, 10**9):
+                best[st], parent[st] = best[o] + 1, o
+    ends = [(k,) + tuple(goal) for k in (0, 1) if (k,) + tuple(goal) in best and dist[(k,) + tuple(goal)] == L]
+    st = min(ends, key=lambda e: best[e])
+    path = [st]
+    while st != s:
+        st = parent[st]
+        path.append(st)
+    return [(f, c, h, k + 1) for k, f, c, h in path[::-1]]
+
+
+# =============================================================== wrong solutions
+def neighbours_no_edges(cell, shape, connectivity=1):
+    r, c = cell
+    return [(r - 1, c), (r, c - 1), (r, c + 1), (r + 1, c)]
+
+
+def neighbours_four_always(cell, shape, connectivity=1):
+    return neighbours(cell, shape, 1)
+
+
+def iteration_counts_swapped(world):
+    n4, n8 = iteration_counts(world)
+    return n8, n4
+
+
+def iteration_counts_same(world):
+    from scara_lib.floodfill import flood_fill
+    n = flood_fill(world).iterations
+    return n, n
+
+
+def backtrack_off_by_one(values, end, iterations):
+    return backtrack(values, end, iterations)[1:]       # forgets the start
+
+
+def backtrack_not_reversed(values, end, iterations):
+    return backtrack(values, end, iterations)[::-1]
+
+
+def backtrack_wraps(values, end, iterations):
+    """Ignores the matrix edge: values[r - 1, c] at r = 0 reads the last row."""
+    path = [tuple(end)]
+    for v in list(range(iterations - 1, 0, -1)) + [-2]:
+        r, c = path[-1]
+        for nr, nc in ((r - 1, c), (r, c - 1), (r, c + 1), (r + 1, c)):
+            try:
+                if values[nr, nc] == v:
+                    path.append((nr, nc))
+                    break
+            except IndexError:
+                pass
+    return path[::-1]
+
+
+def backtrack_crashes(values, end, iterations):
+    path = [end]
+    r, c = end
+    if values[r + 1, c] == iterations - 1:   # IndexError on the last row
+        path.append((r + 1, c))
+    return path
+
+
+def fill_stops_early(world):
+    """Stops at the first -3 found instead of finishing the iteration."""
+    values = world.copy()
+    variable = 0
+    while True:
+        wanted = -2 if variable == 0 else variable
+        located = [tuple(c) for c in np.argwhere(values == wanted)]
+        if not located:
+            return values
+        for cell in located:
+            for n in neighbours(cell, values.shape):
+                if values[n] == -3:
+                    return values
+                if values[n] == 0:
+                    values[n] = variable + 1
+        variable += 1
+
+
+def fill_diagonal(world):
+    values = world.copy()
+    variable = 0
+    reached = False
+    while not reached:
+        wanted = -2 if variable == 0 else variable
+        located = [tuple(c) for c in np.argwhere(values == wanted)]
+        if not located:
+            break
+        for cell in located:
+            for n in neighbours(cell, values.shape, 2):
+                if values[n] == 0:
+                    values[n] = variable + 1
+                elif values[n] == -3:
+                    reached = True
+        variable += 1
+    return values
+
+
+def footprint_of_last(world):
+    robot = [tuple(int(v) for v in c) for c in np.argwhere(world == -2)]
+    ref = robot[-1]
+    return ref, [(r - ref[0], c - ref[1]) for r, c in robot]
+
+
+def footprint_of_absolute(world):
+    robot = [tuple(int(v) for v in c) for c in np.argwhere(world == -2)]
+    return robot[0], robot
+
+
+def is_markable_no_edge(world, footprint, cell):
+    """Ignores the matrix edge: negative indices wrap, too large ones are skipped."""
+    for dr, dc in footprint:
+        try:
+            if world[cell[0] + dr, cell[1] + dc] == -1:
+                return False
+        except IndexError:
+            pass
+    return True
+
+
+def is_markable_reference_only(world, footprint, cell):
+    return bool(world[cell] != -1)
+
+
+def is_markable_crashes(world, footprint, cell):
+    for dr, dc in footprint:
+        if world[cell[0] + dr, cell[1] + dc] == -1:
+            return False
+    return True
+
+
+def footprint_fill_point(world):
+    """Treats the robot as a point: forgets the footprint."""
+    ref, _ = footprint_of(world)
+    w = np.where(world == -2, 0, world)
+    w[ref] = -2
+    return footprint_fill(w)
+
+
+def footprint_fill_no_contact(world):
+    """Reaches the destination only when the reference itself is on a -3 cell."""
+    ref, footprint = footprint_of(world)
+    values = world.copy()
+    values[values == -2] = 0
+    values[ref] = -2
+    variable, reached = 0, False
+    while not reached:
+        wanted = -2 if variable == 0 else variable
+        located = [tuple(c) for c in np.argwhere(values == wanted)]
+        if not located:
+            break
+        for cell in located:
+            for n in neighbours(cell, values.shape):
+                if not is_markable(world, footprint, n):
+                    continue
+                if values[n] == 0:
+                    values[n] = variable + 1
+                elif values[n] == -3:
+                    reached = True
+        variable += 1
+    return values, (variable if reached else None)
+
+
+def arrival_solution_no_wrap(theta2_deg):
+    return 1 if 0 <= theta2_deg <= 180 else 2
+
+
+def arrival_solution_sign(theta2_deg):
+    return 1 if theta2_deg >= 0 else 2
+
+
+def derive_T2_wrong_order():
+    return S.rot_z(S.theta1) * S.rot_z(S.theta2) * S.trans(S.a, 0, S.b)
+
+
+def derive_T2_no_b():
+    return S.rot_z(S.theta1) * S.trans(S.a, 0, 0) * S.rot_z(S.theta2)
+
+
+def derive_T2_own_symbols():
+    t1, t2, a, b = sp.symbols("theta1 theta2 a b")      # no assumptions: still accepted
+    return S.rot_z(t1) * S.trans(a, 0, b) * S.rot_z(t2)
+
+
+def ik_branch_wrong_sign(robot, x, y, z, solution):
+    return ik_branch(robot, x, y, z, 2 if solution == 1 else 1)
+
+
+def ik_branch_no_limits(robot, x, y, z, solution):
+    t1, t2, d, r = ik_branch(robot, x, y, z, solution)
+    return t1, t2, d, (IKReason.OUT_OF_REACH if r == IKReason.OUT_OF_REACH else IKReason.OK)
+
+
+def ik_branch_d_sign(robot, x, y, z, solution):
+    t1, t2, d, r = ik_branch(robot, x, y, z, solution)
+    return t1, t2, -d, r
+
+
+def cell_to_point_transpose(grid, f, c, h):
+    """The paper's eq. 22 as printed: T0 transposed instead of inverted."""
+    p_e = np.array([f * grid.relation, c * grid.relation, h * grid.dz, 1.0])
+    return (grid.T0.T @ p_e)[:3]
+
+
+def cell_to_point_no_dz(grid, f, c, h):
+    p_e = np.array([f * grid.relation, c * grid.relation, h * grid.relation, 1.0])
+    return (np.linalg.inv(grid.T0) @ p_e)[:3]
+
+
+def point_to_cell_floor(grid, x, y, z):
+    p_e = grid.T0 @ np.array([x, y, z, 1.0])
+    return tuple(int(v) for v in np.floor(p_e[:3] / [grid.relation, grid.relation, grid.dz]))
+
+
+def point_to_cell_inverse(grid, x, y, z):
+    p_e = np.linalg.inv(grid.T0) @ np.array([x, y, z, 1.0])
+    return tuple(int(v) for v in np.rint(p_e[:3] / [grid.relation, grid.relation, grid.dz]))
+
+
+def in_band_zero_only(theta2, band_deg=10.0):
+    return abs(theta2) <= math.radians(band_deg)
+
+
+def in_band_no_abs(theta2, band_deg=10.0):
+    band = math.radians(band_deg)
+    return -band <= theta2 <= band or theta2 >= math.pi - band
+
+
+def fewest_switches_greedy(dist, cross, start, goal):
+    """Walks back from the goal and stays in its matrix as long as it can."""
+    F, C, H = dist.shape[1:]
+    L = int(max(dist[0][goal], dist[1][goal]))
+    k = 0 if dist[0][goal] == L else 1
+    cur, v = tuple(goal), L
+    path = [cur + (k + 1,)]
+    s = (start[1], start[2], start[3])
+    while not (v == 0 and k == start[0] - 1 and cur == s):
+        moved = False
+        for mv in ((1, 0, 0), (-1, 0, 0), (0, 1, 0), (0, -1, 0), (0, 0, 1), (0, 0, -1)):
+            p = (cur[0] - mv[0], cur[1] - mv[1], cur[2] - mv[2])
+            if 0 <= p[0] < F and 0 <= p[1] < C and 0 <= p[2] < H and dist[(k,) + p] == v - 1:
+                cur, v, moved = p, v - 1, True
+                break
+        if not moved:
+            k = 1 - k
+        path.append(cur + (k + 1,))
+        if len(path) > 4 * (L + 5):
+            break
+    return path[::-1]
+
+
+def fewest_switches_no_switch(dist, cross, start, goal):
+    path = fewest_switches_path(dist, cross, start, goal)
+    return [(f, c, h, start[0]) for f, c, h, _ in path]
+
+
+def stub(*args):
+    raise NotImplementedError()
+
+
+# =============================================================== the table
+CHECKERS = {
+    "check_neighbours": (ex.check_neighbours, neighbours, [neighbours_no_edges, neighbours_four_always]),
+    "check_iteration_counts": (ex.check_iteration_counts, iteration_counts,
+                               [iteration_counts_swapped, iteration_counts_same]),
+    "check_backtrack": (ex.check_backtrack, backtrack,
+                        [backtrack_off_by_one, backtrack_not_reversed, backtrack_wraps]),
+    "check_fill": (ex.check_fill, fill, [fill_stops_early, fill_diagonal]),
+    "check_footprint": (ex.check_footprint, footprint_of, [footprint_of_last, footprint_of_absolute]),
+    "check_markable": (ex.check_markable, is_markable, [is_markable_no_edge, is_markable_reference_only]),
+    "check_footprint_fill": (ex.check_footprint_fill, footprint_fill,
+                             [footprint_fill_point, footprint_fill_no_contact]),
+    "check_arrival_solution": (ex.check_arrival_solution, arrival_solution,
+                               [arrival_solution_no_wrap, arrival_solution_sign]),
+    "check_T2": (ex.check_T2, derive_T2, [derive_T2_wrong_order, derive_T2_no_b]),
+    "check_ik_branch": (ex.check_ik_branch, ik_branch, [ik_branch_wrong_sign, ik_branch_no_limits,
+                                                       ik_branch_d_sign]),
+    "check_cell_to_point": (ex.check_cell_to_point, cell_to_point, [cell_to_point_transpose, cell_to_point_no_dz]),
+    "check_point_to_cell": (ex.check_point_to_cell, point_to_cell, [point_to_cell_floor, point_to_cell_inverse]),
+    "check_crossover_band": (ex.check_crossover_band, in_crossover_band, [in_band_zero_only, in_band_no_abs]),
+    "check_fewest_switches": (ex.check_fewest_switches, fewest_switches_path,
+                              [fewest_switches_greedy, fewest_switches_no_switch]),
+}
+
+
+@pytest.mark.parametrize("name", sorted(CHECKERS))
+def test_right_solution_passes(name, capsys):
+    checker, right, _ = CHECKERS[name]
+    report = checker(right)
+    out = capsys.readouterr().out
+    assert report.ok, out
+    assert report.name == name and report.n_passed == report.n_cases >= 5
+    assert out.strip() == f"{name}: all {report.n_cases} cases passed. Well done!"
+    assert report.first_failure is None
+
+
+@pytest.mark.parametrize("name,wrong", [(n, w) for n in sorted(CHECKERS) for w in CHECKERS[n][2]],
+                         ids=lambda v: v if isinstance(v, str) else v.__name__)
+def test_wrong_solution_fails_with_named_case(name, wrong, capsys):
+    checker = CHECKERS[name][0]
+    report = checker(wrong, draw=False)
+    out = capsys.readouterr().out
+    assert not report.ok and report.status == "failed"
+    assert report.n_passed < report.n_cases
+    assert out.startswith(f"{name}: {report.n_passed} of {report.n_cases} cases passed.")
+    assert "First failing case: case " in out and "expected" in out and "problem:" in out
+    assert report.first_failure in out
+    assert "0x" not in out       # no addresses
+
+
+@pytest.mark.parametrize("name", sorted(CHECKERS))
+def test_stub_is_not_implemented(name, capsys):
+    checker = CHECKERS[name][0]
+    report = checker(stub)
+    out = capsys.readouterr().out
+    assert report.status == "not implemented" and not report.ok and report.n_passed == 0
+    assert "is not implemented yet" in out and "raise NotImplementedError()" in out
+
+
+def test_reports_are_deterministic(capsys):
+    for name in ("check_backtrack", "check_fewest_switches", "check_ik_branch"):
+        checker, _, wrong = CHECKERS[name]
+        a, b = checker(wrong[0], draw=False), checker(wrong[0], draw=False)
+        assert a.text == b.text
+    capsys.readouterr()
+
+
+def test_exception_in_student_code_is_reported_with_its_line(capsys):
+    report = ex.check_backtrack(backtrack_crashes, draw=False)
+    out = capsys.readouterr().out
+    assert report.status == "failed"
+    assert "your code raised IndexError" in out
+    assert 'in file "test_exercises.py", line' in out and "in backtrack_crashes" in out
+    assert "if values[r + 1, c] == iterations - 1:" in out
+
+
+def test_exception_inside_a_per_cell_loop_is_reported(capsys):
+    report = ex.check_markable(is_markable_crashes, draw=False)
+    out = capsys.readouterr().out
+    assert report.status == "failed" and "your code raised IndexError" in out
+    assert "if world[cell[0] + dr, cell[1] + dc] == -1:" in out
+
+
+def test_own_sympy_symbols_are_accepted(capsys):
+    assert ex.check_T2(derive_T2_own_symbols).ok
+
+
+def test_specific_messages(capsys):
+    ex.check_backtrack(backtrack_off_by_one, draw=False)
+    assert "not at the start cell" in capsys.readouterr().out
+    ex.check_backtrack(backtrack_wraps, draw=False)
+    assert "outside the matrix" in capsys.readouterr().out
+    ex.check_markable(is_markable_no_edge, draw=False)
+    out = capsys.readouterr().out
+    assert "your function says True, expected False" in out
+    ex.check_ik_branch(ik_branch_wrong_sign, draw=False)
+    assert "theta2 = " in capsys.readouterr().out
+    ex.check_fewest_switches(fewest_switches_greedy, draw=False)
+    assert "the fewest possible is" in capsys.readouterr().out
+    ex.check_iteration_counts(iteration_counts_swapped, draw=False)
+    assert "swapped" in capsys.readouterr().out
+    ex.check_cell_to_point(cell_to_point_transpose, draw=False)
+    assert "off by" in capsys.readouterr().out
+
+
+def test_wrong_answer_type_is_reported(capsys):
+    report = ex.check_neighbours(lambda cell, shape, connectivity=1: "north")
+    out = capsys.readouterr().out
+    assert report.status == "failed" and "should be a list of cells" in out
+    report = ex.check_markable(lambda w, fp, cell: 1)
+    assert "should return True or False" in capsys.readouterr().out
+
+
+def test_check_elbow_goal(capsys):
+    report = ex.check_elbow_goal((0.0, -0.5, 0.2))
+    out = capsys.readouterr().out
+    assert report.ok and "1 elbow switch" in out
+    report = ex.check_elbow_goal((0.30, 0.32, 0.20))          # the scene's own goal: no switch
+    out = capsys.readouterr().out
+    assert not report.ok and "does not need an elbow change" in out
+    report = ex.check_elbow_goal((-0.4, 0.2, 0.2))            # beyond the θ1 limit for both
+    out = capsys.readouterr().out
+    assert not report.ok and "not reached" in out
+    report = ex.check_elbow_goal((5.0, 0.0, 0.2))             # outside the grid
+    assert not report.ok and "refused" in capsys.readouterr().out
+    report = ex.check_elbow_goal("here")
+    assert not report.ok and "three numbers" in capsys.readouterr().out
+    report = ex.check_elbow_goal(None)
+    assert report.status == "not implemented" and "not set yet" in capsys.readouterr().out
+
+
+def test_examples_are_small_and_valid():
+    w = ex.example_world()
+    assert w.shape == (6, 7) and (w == -2).sum() == 1 and (w == -3).sum() == 1
+    dist, cross, start, goal = ex.example_switch_problem()
+    assert dist.shape == (2, 1, 9, 1) and start == (1, 0, 0, 0) and goal == (0, 8, 0)
+    path = fewest_switches_path(dist, cross, start, goal)
+    assert sum(a[3] != b[3] for a, b in zip(path, path[1:])) == 1
+
+
+def test_report_object_shows_nothing_extra_in_ipython(capsys):
+    report = ex.check_neighbours(neighbours)
+    capsys.readouterr()
+    assert report._ipython_display_() is None
+    assert str(report) == report.text
