@@ -31,7 +31,7 @@ from matplotlib.lines import Line2D
 
 from ..occupancy import link_occupancy
 from ..planner import joint_trajectory
-from .robot import (_axes2d, _axes3d, _is_3d, _set_equal_3d, draw_boxes_3d, draw_boxes_top, draw_robot,
+from .robot import (_axes2d, _axes3d, _frame0_axes_3d, _is_3d, _set_equal_3d, draw_boxes_3d, draw_boxes_top, draw_robot,
                     draw_robot_top)
 
 __all__ = ["PALETTES", "draw_matrices_fig12", "draw_occupied_cells", "draw_path_3d", "draw_path_top",
@@ -205,12 +205,7 @@ def draw_occupied_cells(robot, grid, obstacles, cell, solution, *, ax=None, near
     artists.append(ax.scatter(*occ.point, s=80, marker="*", c="gold", edgecolors="k", depthshade=False,
                               zorder=9, label=f"cell {occ.cell}"))
     lo[2] = min(lo[2], 0.0)
-    _set_equal_3d(ax, lo, hi)
-    ax.set_proj_type("ortho")
-    ax.view_init(elev=28, azim=-60)
-    ax.set_xlabel("x0 (m)")
-    ax.set_ylabel("y0 (m)")
-    ax.set_zlabel("z0 (m)")
+    _frame0_axes_3d(ax, lo, hi, (28, -60))
     if title:
         ok = occ.free
         artists.append(ax.set_title(occ.describe(), fontsize=9, color="k" if ok else "#d62728"))
@@ -280,13 +275,7 @@ def draw_path_3d(result, *, ax=None, palette="colorblind", obstacles=None, robot
     artists.append(ax.scatter(*g, s=260, marker="*", c="gold", edgecolors="k", depthshade=False, zorder=10))
     grid = result.grid
     R = max(abs(grid.c1), abs(grid.c2))
-    _set_equal_3d(ax, (-R, -R, 0.0), (R, R, max(grid.z_max, 0.1)))
-    ax.set_proj_type("ortho")
-    if view is not None:
-        ax.view_init(elev=view[0], azim=view[1])
-    ax.set_xlabel("x0 (m)")
-    ax.set_ylabel("y0 (m)")
-    ax.set_zlabel("z0 (m)")
+    _frame0_axes_3d(ax, (-R, -R, 0.0), (R, R, max(grid.z_max, 0.1)), view)
     artists.append(ax.legend(handles=_path_handles(pal, result), loc="upper left", fontsize=8))
     return artists
 

@@ -84,6 +84,17 @@ def _set_equal_3d(ax, lo, hi):
     ax.set_box_aspect(tuple(hi - lo))
 
 
+def _frame0_axes_3d(ax, lo, hi, view=None):
+    """Equal-aspect orthographic 3-D axes over ``lo``..``hi``, labelled in frame 0."""
+    _set_equal_3d(ax, lo, hi)
+    ax.set_proj_type("ortho")
+    if view is not None:
+        ax.view_init(elev=view[0], azim=view[1])
+    ax.set_xlabel("x0 (m)")
+    ax.set_ylabel("y0 (m)")
+    ax.set_zlabel("z0 (m)")
+
+
 # ---------------------------------------------------------------- the arm in 3-D
 def draw_robot(robot, theta1, theta2, d, *, ax=None, color="C0", alpha=1.0, label=None,
                frames=False, frame_length=0.08, lw_per_metre=LW_PER_METRE,
@@ -311,13 +322,7 @@ def draw_scene(robot, scene, *, ax=None, q=None, frames=False, labels=True, shad
     P = np.stack(pts)
     lo, hi = P.min(axis=0) - 0.05, P.max(axis=0) + 0.05
     lo[2] = 0.0                                   # the floor (frame 0's x-y plane)
-    _set_equal_3d(ax, lo, hi)
-    ax.set_proj_type("ortho")
-    if view is not None:
-        ax.view_init(elev=view[0], azim=view[1])
-    ax.set_xlabel("x0 (m)")
-    ax.set_ylabel("y0 (m)")
-    ax.set_zlabel("z0 (m)")
+    _frame0_axes_3d(ax, lo, hi, view)
     handles = [Line2D([], [], color="C0", lw=4, label=robot.name),
                Line2D([], [], marker="X", ls="", color="tab:red", mec="k", label="end effector"),
                Line2D([], [], marker="*", ls="", ms=12, color="limegreen", mec="k", label="goal"),

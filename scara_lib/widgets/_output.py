@@ -17,7 +17,7 @@ import traceback
 
 import matplotlib.pyplot as plt
 
-__all__ = ["show_in", "show_error", "guarded"]
+__all__ = ["show_in", "show_error", "guarded", "wire"]
 
 
 def _png(fig) -> str:
@@ -78,3 +78,18 @@ def guarded(out):
                 show_error(out, exc)
         return callback
     return wrap
+
+
+def wire(box, sliders: dict, out, refresh, **extra):
+    """Redraw on every change of ``sliders``; give ``box`` the attributes tests use.
+
+    ``box.sliders``, ``box.output``, ``box.refresh``, ``box.last_text`` (and ``extra``
+    as further attributes); then draws once, so the widget opens showing its state.
+    """
+    for s in sliders.values():
+        s.observe(refresh, names="value")
+    box.sliders, box.output, box.refresh, box.last_text = sliders, out, refresh, ""
+    for name, value in extra.items():
+        setattr(box, name, value)
+    refresh()
+    return box

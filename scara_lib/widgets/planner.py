@@ -20,7 +20,7 @@ import matplotlib.pyplot as plt
 from ..occupancy import link_occupancy
 from ..planner import discretize, plan
 from ..plotting.planner import draw_occupied_cells, draw_path_3d, draw_path_top
-from ._output import guarded, show_in
+from ._output import guarded, show_in, wire
 from .teach import _SLIDER
 
 __all__ = ["planner_widget", "planner_text", "cell_widget", "CELL_SIZES"]
@@ -123,12 +123,7 @@ def planner_widget(robot, scene):
         box.last_text, box.last_result = text, result
         show_in(out, text, fig)
 
-    for s in sliders.values():
-        s.observe(refresh, names="value")
-    box.sliders, box.output, box.refresh, box.scene = sliders, out, refresh, current_scene
-    box.last_text, box.last_result = "", None
-    refresh()
-    return box
+    return wire(box, sliders, out, refresh, scene=current_scene, last_result=None)
 
 
 def cell_widget(robot, scene):
@@ -168,9 +163,4 @@ def cell_widget(robot, scene):
         box.last_text, box.last_result = text, occ
         show_in(out, text, fig)
 
-    for s in sliders.values():
-        s.observe(refresh, names="value")
-    box.sliders, box.output, box.refresh, box.workspace = sliders, out, refresh, ws
-    box.last_text, box.last_result = "", None
-    refresh()
-    return box
+    return wire(box, sliders, out, refresh, workspace=ws, last_result=None)

@@ -18,7 +18,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from ..kinematics import IKReason, solution_of
-from ._output import guarded, show_in
+from ._output import guarded, show_in, wire
 from ..plotting.robot import (draw_ik_solutions, draw_robot, draw_scene,
                               draw_workspace_top)
 
@@ -113,14 +113,7 @@ def teach_widget(robot, scene=None):
         box.last_text = text
         show_in(out, text, fig)
 
-    for s in (s1, s2, s3):
-        s.observe(refresh, names="value")
-    box.sliders = {"theta1": s1, "theta2": s2, "d": s3}
-    box.output = out
-    box.refresh = refresh
-    box.last_text = ""
-    refresh()
-    return box
+    return wire(box, {"theta1": s1, "theta2": s2, "d": s3}, out, refresh)
 
 
 def ik_widget(robot, point=None):
@@ -163,11 +156,4 @@ def ik_widget(robot, point=None):
         box.last_text = text
         show_in(out, text, fig)
 
-    for s in (sx, sy, sz):
-        s.observe(refresh, names="value")
-    box.sliders = {"x": sx, "y": sy, "z": sz}
-    box.output = out
-    box.refresh = refresh
-    box.last_text = ""
-    refresh()
-    return box
+    return wire(box, {"x": sx, "y": sy, "z": sz}, out, refresh)
