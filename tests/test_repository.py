@@ -16,6 +16,8 @@ def test_readme_quick_start_is_two_commands_and_ci_runs_the_second_verbatim():
     cmds = quick_start_commands()
     assert len(cmds) == 2
     assert "jupyter lab" in cmds[0] and "pytest" in cmds[1]
+    # JupyterLab refuses to start as root (containers, fresh cloud machines) without it
+    assert "--allow-root" in cmds[0]
     ci = (ROOT / ".ci" / "run").read_text().splitlines()
     assert cmds[1] in ci
 
