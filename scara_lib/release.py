@@ -38,7 +38,7 @@ END = "### END SOLUTION"
 CODE_STUB = ("# YOUR CODE HERE", "raise NotImplementedError()")
 MARKDOWN_STUB = ("YOUR ANSWER HERE",)
 #: the repository's notebooks folder
-NOTEBOOKS_DIR = Path(__file__).resolve().parent.parent / "notebooks"
+from .execute_notebooks import NOTEBOOKS as NOTEBOOKS_DIR  # noqa: E402  (one place says where)
 
 
 class ReleaseError(ValueError):

@@ -1,13 +1,17 @@
 """Tests of the exercise self-checks (scara_lib.exercises).
 
-Each checker must pass a right solution (the one in the notebooks) and fail
-deliberately wrong ones, with a report that names the failing case; an exception in
+Each checker must pass the right solution (the one stored in the notebooks, run from
+there) and fail deliberately wrong ones, with a report that names the failing case; an exception in
 the student's code is reported with its line, never raised; a stub that raises
 NotImplementedError gets the "not implemented yet" report.
 """
 from __future__ import annotations
 
+import contextlib
+import io
+import json
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -17,166 +21,34 @@ from scara_lib import IKReason, exercises as ex
 from scara_lib import symbolic as S
 
 
-# =============================================================== right solutions (as in the notebooks)
-def neighbours(cell, shape, connectivity=1):
-    r, c = cell
-    out = []
-    for dr in (-1, 0, 1):
-        for dc in (-1, 0, 1):
-            n_moved = abs(dr) + abs(dc)
-            if 0 < n_moved <= connectivity and 0 <= r + dr < shape[0] and 0 <= c + dc < shape[1]:
-                out.append((r + dr, c + dc))
-    return out
+# =============================================================== right solutions: the notebooks' own
+NOTEBOOKS = Path(__file__).resolve().parents[1] / "notebooks"
 
 
-def iteration_counts(world):
-    from scara_lib.floodfill import flood_fill
-    return flood_fill(world, connectivity=1).iterations, flood_fill(world, connectivity=2).iterations
+def _notebook_solutions() -> dict:
+    """Run the exercise cells of notebooks 01-05 (solutions included, self-checks left
+    out), each notebook in a namespace of its own, and collect what they define: the
+    right answers tested here are the very ones a student's instructor hands out."""
+    found = {}
+    for path in sorted(NOTEBOOKS.glob("0*.ipynb")):
+        ns: dict = {}
+        for cell in json.loads(path.read_text())["cells"]:
+            src = "".join(cell["source"])
+            if (cell["cell_type"] == "code" and "exercises" in cell["metadata"].get("tags", [])
+                    and not src.lstrip().startswith("check_")):
+                with contextlib.redirect_stdout(io.StringIO()):
+                    exec(compile(src, str(path), "exec"), ns)
+        found.update({k: v for k, v in ns.items() if not k.startswith("_")})
+    return found
 
 
-def backtrack(values, end, iterations):
-    path = [tuple(end)]
-    for v in range(iterations - 1, 0, -1):
-        r, c = path[-1]
-        for nr, nc in ((r - 1, c), (r, c - 1), (r, c + 1), (r + 1, c)):
-            if 0 <= nr < values.shape[0] and 0 <= nc < values.shape[1] and values[nr, nc] == v:
-                path.append((nr, nc))
-                break
-    r, c = path[-1]
-    for nr, nc in ((r - 1, c), (r, c - 1), (r, c + 1), (r + 1, c)):
-        if 0 <= nr < values.shape[0] and 0 <= nc < values.shape[1] and values[nr, nc] == -2:
-            path.append((nr, nc))
-            break
-    return path[::-1]
-
-
-def fill(world):
-    values = world.copy()
-    variable = 0
-    reached = False
-    while not reached:
-        wanted = -2 if variable == 0 else variable
-        located = [tuple(c) for c in np.argwhere(values == wanted)]
-        if not located:
-            break
-        for r, c in located:
-            for nr, nc in neighbours((r, c), values.shape):
-                if values[nr, nc] == 0:
-                    values[nr, nc] = variable + 1
-                elif values[nr, nc] == -3:
-                    reached = True
-        variable += 1
-    return values
-
-
-def footprint_of(world):
-    robot = [tuple(int(v) for v in c) for c in np.argwhere(world == -2)]
-    ref = robot[0]
-    return ref, [(r - ref[0], c - ref[1]) for r, c in robot]
-
-
-def is_markable(world, footprint, cell):
-    for dr, dc in footprint:
-        r, c = cell[0] + dr, cell[1] + dc
-        if not (0 <= r < world.shape[0] and 0 <= c < world.shape[1]) or world[r, c] == -1:
-            return False
-    return True
-
-
-def footprint_fill(world):
-    ref, footprint = footprint_of(world)
-    values = world.copy()
-    values[values == -2] = 0
-    values[ref] = -2
-    variable, reached = 0, False
-    while not reached:
-        wanted = -2 if variable == 0 else variable
-        located = [tuple(c) for c in np.argwhere(values == wanted)]
-        if not located:
-            break
-        for cell in located:
-            for n in neighbours(cell, values.shape):
-                if not is_markable(world, footprint, n):
-                    continue
-                if values[n] == 0:
-                    values[n] = variable + 1
-                if values[n] in (0, variable + 1, -3) and any(
-                        world[n[0] + dr, n[1] + dc] == -3 for dr, dc in footprint):
-                    reached = True
-        variable += 1
-    return values, (variable if reached else None)
-
-
-def arrival_solution(theta2_deg):
-    return 1 if theta2_deg % 360.0 <= 180.0 else 2
-
-
-def derive_T2():
-    return S.rot_z(S.theta1) * S.trans(S.a, 0, S.b) * S.rot_z(S.theta2)
-
-
-def ik_branch(robot, x, y, z, solution):
-    a, c = robot.a, robot.c
-    D = (x * x + y * y - a * a - c * c) / (2 * a * c)
-    d = robot.b - robot.e - z
-    if not -1 - 1e-9 <= D <= 1 + 1e-9:
-        return math.nan, math.nan, d, IKReason.OUT_OF_REACH
-    theta2 = math.acos(max(-1.0, min(1.0, D))) * (1 if solution == 1 else -1)
-    k1, k2 = a + c * math.cos(theta2), c * math.sin(theta2)
-    theta1 = math.atan2(k1 * y - k2 * x, k1 * x + k2 * y)
-    for value, (lo, hi), reason in ((theta1, robot.theta1_limits, IKReason.THETA1_LIMIT),
-                                    (theta2, robot.theta2_limits, IKReason.THETA2_LIMIT),
-                                    (d, robot.d_limits, IKReason.D_LIMIT)):
-        if not lo - 1e-9 <= value <= hi + 1e-9:
-            return theta1, theta2, d, reason
-    return theta1, theta2, d, IKReason.OK
-
-
-def cell_to_point(grid, f, c, h):
-    p_e = np.array([f * grid.relation, c * grid.relation, h * grid.dz, 1.0])
-    return (np.linalg.inv(grid.T0) @ p_e)[:3]
-
-
-def point_to_cell(grid, x, y, z):
-    p_e = grid.T0 @ np.array([x, y, z, 1.0])
-    return tuple(int(v) for v in np.rint(p_e[:3] / [grid.relation, grid.relation, grid.dz]))
-
-
-def in_crossover_band(theta2, band_deg=10.0):
-    band = math.radians(band_deg)
-    return abs(theta2) <= band or abs(theta2) >= math.pi - band
-
-
-def fewest_switches_path(dist, cross, start, goal):
-    """Dynamic programming forward over the values: fewest switches to every state."""
-    K, F, C, H = dist.shape
-    best = {}
-    parent = {}
-    s = (start[0] - 1, start[1], start[2], start[3])
-    best[s] = 0
-    L = int(max(dist[0][goal], dist[1][goal]))
-    for v in range(0, L + 1):
-        states = [tuple(int(x) for x in st) for st in np.argwhere(dist == v)]
-        if v > 0:
-            for st in states:
-                k, f, c, h = st
-                for df, dc, dh in ((1, 0, 0), (-1, 0, 0), (0, 1, 0), (0, -1, 0), (0, 0, 1), (0, 0, -1)):
-                    p = (k, f + df, c + dc, h + dh)
-                    if 0 <= p[1] < F and 0 <= p[2] < C and 0 <= p[3] < H and p in best \
-                            and dist[p] == v - 1 and best[p] < best.get(st, 10**9):
-                        best[st], parent[st] = best[p], p
-        for st in states:     # elbow changes at this value, both directions
-            k, f, c, h = st
-            o = (1 - k, f, c, h)
-            if cross[f, c] and dist[o] == v and o in best and best[o] + 1 < best.get(st, 10**9):
-                best[st], parent[st] = best[o] + 1, o
-    ends = [(k,) + tuple(goal) for k in (0, 1) if (k,) + tuple(goal) in best and dist[(k,) + tuple(goal)] == L]
-    st = min(ends, key=lambda e: best[e])
-    path = [st]
-    while st != s:
-        st = parent[st]
-        path.append(st)
-    return [(f, c, h, k + 1) for k, f, c, h in path[::-1]]
+NB = _notebook_solutions()
+neighbours, iteration_counts, backtrack, fill = (NB[k] for k in ("neighbours", "iteration_counts",
+                                                                 "backtrack", "fill"))
+footprint_of, is_markable, footprint_fill = NB["footprint_of"], NB["is_markable"], NB["footprint_fill"]
+arrival_solution, derive_T2, ik_branch = NB["arrival_solution"], NB["derive_T2"], NB["ik_branch"]
+cell_to_point, point_to_cell = NB["cell_to_point"], NB["point_to_cell"]
+in_crossover_band, fewest_switches_path = NB["in_crossover_band"], NB["fewest_switches_path"]
 
 
 # =============================================================== wrong solutions
@@ -544,7 +416,7 @@ def test_wrong_answer_type_is_reported(capsys):
 
 
 def test_check_elbow_goal(capsys):
-    report = ex.check_elbow_goal((0.0, -0.5, 0.2))
+    report = ex.check_elbow_goal(NB["goal"])                  # the notebook's answer
     out = capsys.readouterr().out
     assert report.ok and "1 elbow switch" in out
     report = ex.check_elbow_goal((0.30, 0.32, 0.20))          # the scene's own goal: no switch

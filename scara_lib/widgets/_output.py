@@ -5,7 +5,7 @@ Why not ``with out: print(...); plt.show()``?  That routes the outputs by the ke
 Output holds.  In a slider callback that id changes with every comm message, and with
 ipykernel 7 a figure sent while the next message is being handled sometimes carries the
 other id; the figure then lands in JupyterLab's log console, where the student never
-sees it (seen in the browser tests, about one run in three).  Setting ``out.outputs``
+sees it (seen in 3 of 4 runs of the browser tests).  Setting ``out.outputs``
 is a plain widget-state update: no routing, nothing can land elsewhere, and the text and
 the picture change together (no flicker between a cleared and a redrawn output).
 """
@@ -69,11 +69,11 @@ def guarded(out):
     def wrap(fn):
         @functools.wraps(fn)
         def callback(*args, **kwargs):
-            n_open = set(plt.get_fignums())
+            open_before = set(plt.get_fignums())
             try:
                 return fn(*args, **kwargs)
             except Exception as exc:        # shown to the student, not swallowed
-                for num in set(plt.get_fignums()) - n_open:
+                for num in set(plt.get_fignums()) - open_before:
                     plt.close(num)
                 show_error(out, exc)
         return callback

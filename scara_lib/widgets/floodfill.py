@@ -13,7 +13,7 @@ import numpy as np
 from ..floodfill import WallMaze, flood_fill
 from ..plotting.grids import draw_footprint, draw_matrix
 from ..worlds import FOOTPRINTS, list_worlds, load_world, place_robot
-from ._output import guarded, show_in
+from ._output import guarded, show_in, wire
 
 __all__ = ["iteration_line", "iteration_slider", "footprint_explorer"]
 
@@ -75,11 +75,8 @@ def iteration_slider(world, *, reference=None, connectivity=1, figsize=None, des
         _draw_state(result, k, walls=walls, ax=ax)
         show_in(out, iteration_line(result, k), fig)
 
-    slider.observe(show, names="value")
-    show()
     box = widgets.VBox([slider, out])
-    box.result = result
-    return box
+    return wire(box, {"k": slider}, out, show, result=result)
 
 
 def footprint_explorer(worlds=None, footprints=None, *, figsize=(5.5, 6.0)):
@@ -111,6 +108,7 @@ def footprint_explorer(worlds=None, footprints=None, *, figsize=(5.5, 6.0)):
     out = widgets.Output()
     state = {}
 
+    @guarded(out)
     def rebuild_world(*_):
         base = load_world(w_dd.value)
         anchor = tuple(int(x) for x in np.argwhere(base == -2).min(axis=0))
@@ -127,6 +125,7 @@ def footprint_explorer(worlds=None, footprints=None, *, figsize=(5.5, 6.0)):
         state["building"] = False
         refill()
 
+    @guarded(out)
     def refill(*_):
         if state.get("building"):
             return

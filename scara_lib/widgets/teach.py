@@ -18,9 +18,9 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from ..kinematics import IKReason, solution_of
-from ._output import guarded, show_in, wire
 from ..plotting.robot import (draw_ik_solutions, draw_robot, draw_scene,
                               draw_workspace_top)
+from ._output import guarded, show_in, wire
 
 __all__ = ["teach_widget", "ik_widget", "fk_text", "ik_text"]
 

@@ -149,10 +149,6 @@ def slider(scope, label: str):
     return loc
 
 
-def slider_labels(page) -> list[str]:
-    return page.locator(".widget-slider .widget-label").all_inner_texts()
-
-
 def cell_of(page, widget):
     """The notebook cell that contains ``widget`` (a locator)."""
     return page.locator(".jp-Cell").filter(has=widget)
@@ -178,11 +174,6 @@ def type_value(slider_loc, value) -> None:
 def readout(slider_loc) -> str:
     """The readout's text, with the typographic minus (U+2212) of d3-format as ``-``."""
     return slider_loc.locator(".widget-readout").inner_text().strip().replace("\u2212", "-")
-
-
-def handle_value(slider_loc) -> str:
-    """The value noUiSlider reports on the handle (aria-valuenow)."""
-    return slider_loc.locator(".noUi-handle[role=slider]").get_attribute("aria-valuenow")
 
 
 def output_text(scope) -> str:
