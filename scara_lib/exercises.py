@@ -1014,7 +1014,7 @@ def check_elbow_goal(goal, *, robot: str = "cobra600", scene: str = "fig08_envir
 
 def _switch_problems(seed: int, n: int):
     """Small dual-fill problems: (label, dist, cross, start, goal) with the goal reached."""
-    from .planner import _dual_fill
+    from .planner import dual_fill as _dual_fill
     rng = np.random.default_rng(seed)
     out = []
     # fixed: a corridor where matrix 1 is blocked in the middle, crossings at both ends
@@ -1022,7 +1022,7 @@ def _switch_problems(seed: int, n: int):
     free[0, 0, 4, 0] = False
     cross = np.zeros((1, 9), dtype=bool)
     cross[0, [1, 2, 6, 7]] = True
-    dist, at, _ = _dual_fill(free, cross, 0, (0, 0, 0), (0, 8, 0))
+    dist, at, _ = _dual_fill(free, cross, 1, (0, 0, 0), (0, 8, 0))
     out.append(("a corridor blocked in matrix 1", dist, cross, (1, 0, 0, 0), (0, 8, 0)))
     while len(out) < n:
         F, C, H = int(rng.integers(3, 7)), int(rng.integers(4, 9)), int(rng.integers(1, 3))
@@ -1038,7 +1038,7 @@ def _switch_problems(seed: int, n: int):
         g = tuple(int(v) for v in (rng.integers(F), rng.integers(C), rng.integers(H)))
         if g == s or not free[:, g[0], g[1], g[2]].any():
             continue
-        dist, at, _ = _dual_fill(free, cross, sk, s, g)
+        dist, at, _ = _dual_fill(free, cross, sk + 1, s, g)
         if at is None:
             continue
         out.append((f"random problem {len(out)} (seed {seed})", dist, cross, (sk + 1, *s), g))
@@ -1103,10 +1103,10 @@ def check_fewest_switches(student_fn, *, draw: bool = True) -> CheckReport:
     where both matrices hold the same value.  Among the shortest paths, the one with
     the fewest elbow changes.
     """
-    from .planner import _backtrack
+    from .planner import backtrack as _backtrack
     cases = []
     for label, dist, cross, start, goal in _switch_problems(503, 14):
-        ref = [tuple(int(v) for v in p) for p in _backtrack(dist, cross, start[0] - 1, start[1:], goal)]
+        ref = [tuple(int(v) for v in p) for p in _backtrack(dist, cross, start[0], start[1:], goal)]
         best = sum(1 for a, b in zip(ref, ref[1:]) if a[3] != b[3])
 
         def verify(ans, dist=dist, cross=cross, start=start, goal=goal, best=best):

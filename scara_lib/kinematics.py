@@ -29,11 +29,68 @@ import sympy as sp
 
 from . import symbolic as S
 
-__all__ = ["IKReason", "Capsule", "Scara", "numeric", "lambdify_matrix", "solution_of"]
+__all__ = ["Elbow", "IKReason", "Capsule", "Scara", "numeric", "lambdify_matrix", "solution_of"]
 
 #: tolerance (radians / metres) for joint limits and reach, so FK(IK(p)) of a
 #: point on a limit is still accepted
 TOL = 1e-9
+
+
+class Elbow(enum.IntEnum):
+    """Which elbow: the paper's *arrival solution* 1 or 2 (the ``T`` of Step 7).
+
+    ``Elbow.ONE`` (1) is θ2 in [0°, 180°], ``Elbow.TWO`` (2) is θ2 in
+    (180°, 360°), i.e. θ2 < 0 with angles wrapped to (-π, π].  At θ2 = 0 or
+    180° both coincide (and count as ``ONE``).  It is an ``int``, so
+    ``Elbow.TWO == 2``; the one encoding of the elbow in every API, result and
+    exercise of this library.
+
+    Examples
+    --------
+    >>> Elbow.TWO.index, Elbow.TWO.sigma, Elbow.TWO.other
+    (1, -1, <Elbow.ONE: 1>)
+    >>> Elbow.of(-0.5)
+    <Elbow.TWO: 2>
+    """
+
+    ONE = 1
+    TWO = 2
+
+    @property
+    def index(self) -> int:
+        """0 or 1: this elbow's matrix in arrays of shape (2, ...)."""
+        return int(self) - 1
+
+    @property
+    def sigma(self) -> int:
+        """+1 or -1: the elbow sign of :func:`scara_lib.symbolic.ik_solution` (θ2 = σ·acos D)."""
+        return 1 if self is Elbow.ONE else -1
+
+    @property
+    def other(self) -> "Elbow":
+        """The opposite elbow (the matrix Step 7 switches to)."""
+        return Elbow.TWO if self is Elbow.ONE else Elbow.ONE
+
+    @classmethod
+    def from_index(cls, k: int) -> "Elbow":
+        """The elbow of matrix index ``k`` (0 or 1)."""
+        if k not in (0, 1):
+            raise ValueError(f"an elbow's matrix index is 0 or 1, got {k!r}")
+        return cls(int(k) + 1)
+
+    @classmethod
+    def of(cls, theta2: float) -> "Elbow":
+        """The elbow of one configuration, from θ2 in radians."""
+        return cls(int(solution_of(theta2)))
+
+    @classmethod
+    def coerce(cls, value, what: str = "elbow") -> "Elbow":
+        """``value`` (an Elbow, or the int 1 or 2) as an Elbow; a clear error otherwise."""
+        if isinstance(value, cls):
+            return value
+        if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or int(value) not in (1, 2):
+            raise ValueError(f"{what} must be Elbow.ONE / Elbow.TWO (or 1 / 2), got {value!r}")
+        return cls(int(value))
 
 
 class IKReason(enum.IntEnum):

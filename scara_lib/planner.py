@@ -36,10 +36,10 @@ import numpy as np
 
 from .data import Scene
 from .grid import DEFAULT_MEMORY_LIMIT, WorkspaceGrid
-from .kinematics import IKReason, Scara, numeric, solution_of
+from .kinematics import Elbow, IKReason, Scara, numeric, solution_of
 
 __all__ = ["Workspace", "discretize", "collision_masks", "crossover_mask", "PlanResult", "plan",
-           "joint_trajectory", "EPS2", "MOVES"]
+           "joint_trajectory", "dual_fill", "backtrack", "EPS2", "MOVES"]
 
 #: squared-distance slack (m²) so that a cell centre exactly on a capsule's
 #: surface counts as inside, the same way in the fast and the literal tests
@@ -302,13 +302,39 @@ def _quill_collisions(occupied: np.ndarray, grid: WorkspaceGrid, lo: float, hi: 
 
 
 # ---------------------------------------------------------------- the dual fill (Steps 1-6)
-def _dual_fill(free: np.ndarray, cross: np.ndarray, start_k: int, start_cell, goal_cell):
-    """Level-by-level BFS over the two matrices with zero-cost elbow crossings.
+def dual_fill(free: np.ndarray, cross: np.ndarray, start_elbow, start_cell, goal_cell):
+    """Steps 1-6: level-by-level fill of the two matrices with elbow crossings.
 
-    Returns ``dist`` (2, F, C, H) int32: steps from the start, -1 where never
-    reached; the level at which the goal was reached (or None); the number of
-    levels done.
+    Parameters
+    ----------
+    free : ndarray of bool, (2, F, C, H)
+        Where each elbow can be (``free[elbow.index]``), e.g. from
+        :func:`scara_lib.collision.collision_masks`.
+    cross : ndarray of bool, (F, C)
+        Columns in the crossover band (a state there is marked in the other
+        matrix too, with the same value, where that one is free).
+    start_elbow : Elbow (or 1 / 2)
+    start_cell, goal_cell : (f, c, h)
+
+    Returns
+    -------
+    dist : ndarray of int32, (2, F, C, H)
+        Steps from the start, -1 where never reached.
+    reached_at : int or None
+        The level at which the goal was reached in either matrix.
+    levels : int
+        The number of levels filled.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> free = np.ones((2, 1, 5, 1), bool); free[0, 0, 2] = False
+    >>> cross = np.zeros((1, 5), bool); cross[0, 1] = cross[0, 3] = True
+    >>> dist, at, _ = dual_fill(free, cross, 1, (0, 0, 0), (0, 4, 0))
+    >>> at, dist[:, 0, :, 0].tolist()
+    (4, [[0, 1, -1, 3, 4], [2, 1, 2, 3, 4]])
     """
+    start_k = Elbow.coerce(start_elbow, "start_elbow").index
     K, F, C, H = free.shape
     # pad so that neighbours of any cell are valid flat indices
     P = (F + 2, C + 2, H + 2)
@@ -349,9 +375,23 @@ def _dual_fill(free: np.ndarray, cross: np.ndarray, start_k: int, start_cell, go
 
 
 # ---------------------------------------------------------------- backtracking (Step 7)
-def _backtrack(dist: np.ndarray, cross_ok: np.ndarray, start_k: int, start_cell, goal_cell):
-    """Backtrack from the goal through decreasing values (Step 7), switching
+def backtrack(dist: np.ndarray, cross_ok: np.ndarray, start_elbow, start_cell, goal_cell) -> np.ndarray:
+    """Step 7: backtrack from the goal through decreasing values, switching
     matrix where needed; among shortest paths the one with fewest switches.
+
+    Parameters
+    ----------
+    dist : ndarray of int32, (2, F, C, H)
+        The filled matrices of :func:`dual_fill` (-1 never reached).
+    cross_ok : ndarray of bool, (F, C)
+        The crossover columns given to :func:`dual_fill`.
+    start_elbow : Elbow (or 1 / 2)
+    start_cell, goal_cell : (f, c, h); the goal must have been reached.
+
+    Returns
+    -------
+    ndarray of int64, (N, 4)
+        Waypoints ``(f, c, h, T)``, start first, ``T`` the elbow (1 or 2).
 
     1. Walk back from the goal over the states that lie on *some* shortest
        path (a neighbour one value lower in the same matrix, or the same
@@ -361,6 +401,7 @@ def _backtrack(dist: np.ndarray, cross_ok: np.ndarray, start_k: int, start_cell,
     3. Walk back from the goal following ``sw``: a move whenever one keeps the
        count, an elbow change (switch of T) where none does.
     """
+    start_k = Elbow.coerce(start_elbow, "start_elbow").index
     K, F, C, H = dist.shape
     N = F * C * H
     d = dist.reshape(-1)
@@ -547,7 +588,7 @@ def plan(robot: Scara, scene: Scene, *, goal=None, start=None, crossover_deg: fl
     sc = tuple(ws.start_cell)
     if not free[(sk,) + sc]:
         raise ValueError(_start_problem(robot, ws, ik, free))
-    dist, reached_at, _ = _dual_fill(free, cross, sk, ws.start_cell, ws.goal_cell)
+    dist, reached_at, _ = dual_fill(free, cross, Elbow.from_index(sk), ws.start_cell, ws.goal_cell)
     t3 = time.perf_counter()
     values = ws.matrices()
     mark = dist > 0
@@ -559,7 +600,7 @@ def plan(robot: Scara, scene: Scene, *, goal=None, start=None, crossover_deg: fl
         return PlanResult(False, None, np.zeros((0, 4), np.int64), e3, e3, values, free, grid, ws, 0,
                           reason, cross, n_reached,
                           {"discretisation": t1 - t0, "masks": t2 - t1, "fill": t3 - t2, "backtrack": 0.0})
-    cells = _backtrack(dist, cross, sk, ws.start_cell, ws.goal_cell)
+    cells = backtrack(dist, cross, Elbow.from_index(sk), ws.start_cell, ws.goal_cell)
     joints = _joints_of(robot, grid, ik, cells, ws.start_q)
     t4 = time.perf_counter()
     switches = int(np.count_nonzero(np.diff(cells[:, 3]) != 0))
