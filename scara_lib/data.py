@@ -1,7 +1,9 @@
 """Robots and scenes: frozen dataclasses and their JSON loaders.
 
-Files live in the repository's ``data/`` folder (see ``data/README.md`` for
-the format); a bare name such as ``"cobra600"`` is looked up there.  Files
+Files live in the repository's ``data/`` folder, which the wheel ships as
+``scara_lib/_data`` (:func:`scara_lib.resources.data_dir` finds either; see
+``data/README.md`` for the format); a bare name such as ``"cobra600"`` is
+looked up there, any other path is read as given.  Files
 give angles in degrees, the objects hold radians.  A malformed file raises a
 ``ValueError`` that names the file and the field; files are only read.
 
@@ -24,12 +26,14 @@ from pathlib import Path
 from typing import Any
 
 from .kinematics import Capsule, Scara
+from .resources import data_dir
 
 __all__ = ["DATA_DIR", "Box", "Scene", "load_robot", "load_scene", "data_path", "robot_from_dict",
            "scene_from_dict"]
 
-#: the repository's data folder
-DATA_DIR = Path(__file__).resolve().parent.parent / "data"
+#: the data folder: the checkout's ``data/``, or ``scara_lib/_data`` in a wheel install
+#: (located by :func:`scara_lib.resources.data_dir`)
+DATA_DIR = data_dir()
 
 LINK_NAMES = ("base", "link1", "link2", "link3")
 LINK_FRAMES = {"base": 0, "link1": 1, "link2": 2, "link3": 3}

@@ -8,6 +8,10 @@ and ``z_e = z0 + c3``.  Cells are counted from that corner: row ``f`` along
 
     f · relation = x_e,    c · relation = y_e,    h · dz = z_e
 
+This module owns the workspace matrix: its geometry (:class:`WorkspaceGrid`)
+and a scene put into it (:class:`Workspace`, :func:`discretize`: obstacles
+-1, start -2, goal -3 as in Figs. 11-12).
+
 Going back from "e" to 0 uses the true inverse of T0 (the paper's eq. 22
 writes ``T0ᵀ``, which loses the translation).
 
@@ -26,7 +30,7 @@ Examples
 >>> grid = WorkspaceGrid.for_robot(robot, cell_size=0.02)
 >>> grid.shape
 (67, 67, 34)
->>> f, c, h = grid.to_cell(0.0, 0.0, robot.b - robot.e)      # the origin column, d = 0
+>>> f, c, h = grid.to_cell(0.0, 0.0, robot.z_of_d(0.0))      # the origin column, d = 0
 >>> grid.to_point(f, c, h).round(3).tolist()
 [0.0, 0.0, 0.387]
 """
@@ -37,9 +41,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .kinematics import Scara, numeric
+from .data import Scene
+from .kinematics import Elbow, Scara, numeric
 
-__all__ = ["WorkspaceGrid", "robot_extent", "DEFAULT_MEMORY_LIMIT", "BYTES_PER_CELL"]
+__all__ = ["WorkspaceGrid", "Workspace", "discretize", "robot_extent", "DEFAULT_MEMORY_LIMIT", "BYTES_PER_CELL"]
 
 #: default limit on the memory a plan may allocate (bytes)
 DEFAULT_MEMORY_LIMIT = 2 * 1024**3
@@ -58,28 +63,34 @@ def robot_extent(robot: Scara) -> tuple[float, float, float]:
         ``R``: largest horizontal distance from the z0 axis of a point of a
         link; ``z_lo``, ``z_hi``: lowest and highest height of a point of a
         link over the whole stroke (the base starts on the floor, ``z = 0``).
+
+    Notes
+    -----
+    Frame origins come from the kinematic model (eqs. 5-8), not from the
+    parameters: joint 2 at ``T2(0, 0)``'s origin, the end effector at its
+    reach and at ``z(d)`` for both ends of the stroke.
     """
     R = 0.0
     z_lo, z_hi = 0.0, 0.0
+    j2 = robot.joint2_origin()
+    r_j2, z_j2 = float(np.hypot(j2[0], j2[1])), float(j2[2])
     for name, cap in robot.links.items():
         p0, p1 = np.asarray(cap.p0), np.asarray(cap.p1)
-        if cap.frame == 0:
-            R = max(R, float(np.hypot(*p0[:2])) + cap.radius, float(np.hypot(*p1[:2])) + cap.radius)
+        r_local = max(np.hypot(*p0[:2]), np.hypot(*p1[:2])) + cap.radius
+        if cap.frame in (0, 1):
+            # frames 0 and 1 share the z0 axis and the floor as origin
+            R = max(R, r_local)
             z_hi = max(z_hi, p0[2] + cap.radius, p1[2] + cap.radius)
-        elif cap.frame == 1:
-            R = max(R, float(np.hypot(*p0[:2])) + cap.radius, float(np.hypot(*p1[:2])) + cap.radius)
-            z_hi = max(z_hi, p0[2] + cap.radius, p1[2] + cap.radius)
-            z_lo = min(z_lo, p0[2] - cap.radius, p1[2] - cap.radius)
+            if cap.frame == 1:
+                z_lo = min(z_lo, p0[2] - cap.radius, p1[2] - cap.radius)
         elif cap.frame == 2:
-            # frame 2 sits at joint 2, a from the axis, height b
-            R = max(R, robot.a + max(np.hypot(*p0[:2]), np.hypot(*p1[:2])) + cap.radius)
-            z_hi = max(z_hi, robot.b + p0[2] + cap.radius, robot.b + p1[2] + cap.radius)
-            z_lo = min(z_lo, robot.b + p0[2] - cap.radius, robot.b + p1[2] - cap.radius)
+            R = max(R, r_j2 + r_local)
+            z_hi = max(z_hi, z_j2 + p0[2] + cap.radius, z_j2 + p1[2] + cap.radius)
+            z_lo = min(z_lo, z_j2 + p0[2] - cap.radius, z_j2 + p1[2] - cap.radius)
         else:
             # frame 3: the end effector, z3 pointing down; over the whole stroke
-            R = max(R, robot.a + robot.c + max(np.hypot(*p0[:2]), np.hypot(*p1[:2])) + cap.radius)
-            for dd in robot.d_limits:
-                z_ee = robot.b - robot.e - dd
+            R = max(R, robot.reach()[1] + r_local)
+            for z_ee in robot.z_of_d(np.asarray(robot.d_limits)):
                 for p in (p0, p1):
                     z_hi = max(z_hi, z_ee - p[2] + cap.radius)
                     z_lo = min(z_lo, z_ee - p[2] - cap.radius)
@@ -148,7 +159,7 @@ class WorkspaceGrid:
         d0, d1 = robot.d_limits
         n_stroke = max(1, round((d1 - d0) / s))
         dz = (d1 - d0) / n_stroke if d1 > d0 else s
-        z_bottom = robot.b - robot.e - d1            # end effector at full stroke: a layer centre
+        z_bottom = float(robot.z_of_d(d1))          # end effector at full stroke: a layer centre
         below = math.ceil((z_bottom - min(z_lo, 0.0)) / dz - _EPS)
         above = math.ceil((z_hi - z_bottom) / dz - _EPS)
         c3 = below * dz - z_bottom                    # layer 0 at z0 = -c3, at or below the floor
@@ -286,3 +297,100 @@ class WorkspaceGrid:
             if fr.size and cr.size and hr.size:
                 occ[fr[0]:fr[-1] + 1, cr[0]:cr[-1] + 1, hr[0]:hr[-1] + 1] = True
         return occ
+
+
+# ---------------------------------------------------------------- a scene in the matrix (Figs. 11, 12)
+@dataclass(frozen=True)
+class Workspace:
+    """A scene discretised for a robot (Fig. 11).
+
+    Attributes
+    ----------
+    grid : WorkspaceGrid
+    obstacles : ndarray of bool, (F, C, H)
+        Cells an obstacle box overlaps (-1 in the paper's matrices).
+    start_q : (θ1, θ2, d)
+        Start configuration.
+    start_cell, goal_cell : (3,) int arrays
+        The cell holding the start's end-effector point and the goal cell.
+    start_elbow : Elbow
+        The arrival solution (elbow) of the start configuration.
+    goal : (x, y, z)
+        The goal point, frame 0.
+    """
+
+    grid: WorkspaceGrid
+    obstacles: np.ndarray
+    start_q: tuple[float, float, float]
+    start_cell: np.ndarray
+    start_elbow: Elbow
+    goal_cell: np.ndarray
+    goal: tuple[float, float, float]
+
+    def __post_init__(self):
+        for name in ("obstacles", "start_cell", "goal_cell"):
+            getattr(self, name).setflags(write=False)
+
+    def matrices(self) -> np.ndarray:
+        """The two matrices of Fig. 12 before the fill, (2, F, C, H) int32.
+
+        -1 obstacle, -2 the start (in its solution's matrix only), -3 the goal
+        (in both), 0 elsewhere.
+        """
+        m = np.where(self.obstacles, -1, 0).astype(np.int32)
+        m = np.stack([m, m.copy()])
+        m[(slice(None),) + tuple(self.goal_cell)] = -3
+        m[(self.start_elbow.index,) + tuple(self.start_cell)] = -2
+        return m
+
+
+def discretize(robot: Scara, scene: Scene, *, goal=None, start=None,
+               memory_limit: int | None = DEFAULT_MEMORY_LIMIT) -> Workspace:
+    """Put a scene into the matrix (Figs. 9-11): obstacles -1, start -2, goal -3.
+
+    Raises
+    ------
+    ValueError
+        Start outside the joint limits, start or goal outside the grid, an
+        obstacle overlapping the fixed base column, or a grid over the
+        memory limit (raised before the grid is allocated).
+    """
+    goal = scene.goal if goal is None else tuple(float(v) for v in goal)
+    start = scene.start if start is None else tuple(float(v) for v in start)
+    if len(goal) != 3 or not all(math.isfinite(v) for v in goal):
+        raise ValueError(f"goal must be three finite numbers (x, y, z) in metres, got {goal!r}")
+    if len(start) != 3 or not all(math.isfinite(v) for v in start):
+        raise ValueError(f"start must be three finite numbers (θ1, θ2, d), got {start!r}")
+    if not robot.joints_within_limits(*start):
+        raise ValueError(f"start configuration (θ1 = {math.degrees(start[0]):.2f}°, "
+                         f"θ2 = {math.degrees(start[1]):.2f}°, d = {start[2]:.4f} m) is outside the joint limits")
+    grid = WorkspaceGrid.for_robot(robot, scene.cell_size, c1=scene.c1, c2=scene.c2, memory_limit=memory_limit)
+    obstacles = grid.voxelize(scene.obstacles)
+    _check_base(robot, grid, scene.obstacles)
+    p_start = robot.fk(*start)
+    try:
+        start_cell = grid.to_cell(*p_start)
+    except ValueError as exc:
+        raise ValueError(f"start: {exc}") from None
+    try:
+        goal_cell = grid.to_cell(*goal)
+    except ValueError as exc:
+        raise ValueError(f"goal: {exc}") from None
+    return Workspace(grid=grid, obstacles=obstacles, start_q=start, start_cell=start_cell,
+                     start_elbow=Elbow.of(start[1]), goal_cell=goal_cell, goal=goal)
+
+
+def _check_base(robot: Scara, grid: WorkspaceGrid, boxes) -> None:
+    """An obstacle that overlaps the fixed base column is an error in the scene."""
+    base = robot.links.get("base")
+    if base is None:
+        return
+    p0, p1 = np.asarray(base.p0, float), np.asarray(base.p1, float)
+    for box in boxes:
+        # closest point of the box to the base axis, sampled finely along the axis
+        t = np.linspace(0.0, 1.0, 64)[:, None]
+        axis = p0 + t * (p1 - p0)
+        closest = np.clip(axis, box.lo, box.hi)
+        if np.min(np.sum((axis - closest) ** 2, axis=1)) < base.radius**2:
+            raise ValueError(f"obstacle {box.name or box} overlaps the robot's fixed base column "
+                             f"(radius {base.radius} m around the z0 axis): move it away from the base")

@@ -56,6 +56,12 @@ class Elbow(enum.IntEnum):
     ONE = 1
     TWO = 2
 
+    # printed as the paper writes it ("solution 2"), the same on every Python
+    def __str__(self) -> str:
+        return str(int(self))
+
+    __format__ = int.__format__
+
     @property
     def index(self) -> int:
         """0 or 1: this elbow's matrix in arrays of shape (2, ...)."""
@@ -150,7 +156,9 @@ def numeric() -> Mapping[str, Callable]:
         ``"fk"(theta1, theta2, d, a, b, c, e)`` → (..., 4, 1) (eq. 8);
         ``"T0"(c1, c2, c3)`` and ``"T0_inverse"(c1, c2, c3)`` → (..., 4, 4) (eq. 10, 22);
         ``"cos_theta2"(x, y, a, c)``, ``"theta2"(D, sigma)``,
-        ``"theta1"(x, y, theta2, a, c)``, ``"d"(z, b, e)`` (eq. 23).
+        ``"theta1"(x, y, theta2, a, c)``, ``"d"(z, b, e)`` (eq. 23);
+        ``"z"(d, b, e)`` the end effector's height (the z row of eq. 8) and
+        ``"reach"(theta2, a, c)`` its distance from the z0 axis.
     """
     ik = S.ik_solution()
     D = sp.Symbol("D", real=True)
@@ -165,6 +173,8 @@ def numeric() -> Mapping[str, Callable]:
         "theta2": sp.lambdify((D, S.sigma), ik["theta2"], "numpy"),
         "theta1": sp.lambdify((S.x, S.y, S.theta2, S.a, S.c), ik["theta1"], "numpy"),
         "d": sp.lambdify((S.z, S.b, S.e), ik["d"], "numpy"),
+        "z": sp.lambdify((S.d, S.b, S.e), S.fk_xyz()[2], "numpy"),
+        "reach": sp.lambdify((S.theta2, S.a, S.c), S.horizontal_reach(), "numpy"),
     }
     return MappingProxyType(fns)
 
@@ -418,5 +428,22 @@ class Scara:
         return out
 
     def reach(self) -> tuple[float, float]:
-        """Inner and outer radius of the end effector's horizontal reach, metres."""
-        return abs(self.a - self.c), self.a + self.c
+        """Inner and outer radius of the end effector's horizontal reach, metres.
+
+        The distance from the z0 axis of eq. (8) at θ2 = π and θ2 = 0
+        (``|a - c|`` and ``a + c``), evaluated from the sympy model.
+        """
+        r = numeric()["reach"]
+        return float(r(np.pi, self.a, self.c)), float(r(0.0, self.a, self.c))
+
+    def z_of_d(self, d) -> np.ndarray:
+        """Height of the end effector in frame 0 for a quill stroke ``d`` (eq. 8: ``z = b - e - d``), metres."""
+        return np.asarray(numeric()["z"](np.asarray(d, dtype=float), self.b, self.e), dtype=float)
+
+    def d_of_z(self, z) -> np.ndarray:
+        """The quill stroke that puts the end effector at height ``z`` (eq. 23: ``d = b - e - z``), metres."""
+        return np.asarray(numeric()["d"](np.asarray(z, dtype=float), self.b, self.e), dtype=float)
+
+    def joint2_origin(self) -> np.ndarray:
+        """Frame 2's origin (the joint-2 axis at link height) with θ1 = 0, (3,), metres: ``(a, 0, b)`` of eq. (6)."""
+        return self.T2(0.0, 0.0)[:3, 3].copy()

@@ -12,11 +12,9 @@ one (when it is free there): that is where the robot can change elbow.
 The fast planner here is vectorised with numpy; :mod:`scara_lib.reference_planner`
 is the literal, loop-by-loop version of the same steps, used as its oracle.
 
-Cells occupied by a link are the cells whose *centres* lie inside its capsule
-(within ``radius`` of its axis segment).  For the vectorised test the model's
-structure is used: links 1 and 2 are horizontal, so their cells depend only on
-the column (f, c) and the solution; the quill is vertical above the end
-effector, so its test is a run of layers in the columns around (f, c).
+The collision test of every cell (the cells whose *centres* lie inside a
+link's capsule) is :func:`scara_lib.collision.collision_masks`; the matrix
+itself and the scene put into it are :mod:`scara_lib.grid`.
 
 Examples
 --------
@@ -31,154 +29,23 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, field
+from types import MappingProxyType
 
 import numpy as np
 
+from .collision import ColumnIK, collision_masks, column_ik
+from .collision.motion import MotionCheck, verify_motion
+from .collision.swept import safe_masks
 from .data import Scene
-from .grid import DEFAULT_MEMORY_LIMIT, WorkspaceGrid
-from .kinematics import Elbow, IKReason, Scara, numeric, solution_of
+from .grid import DEFAULT_MEMORY_LIMIT, Workspace, WorkspaceGrid, discretize
+from .kinematics import Elbow, IKReason, Scara
 
-__all__ = ["Workspace", "discretize", "collision_masks", "crossover_mask", "PlanResult", "plan",
-           "joint_trajectory", "dual_fill", "backtrack", "EPS2", "MOVES"]
-
-#: squared-distance slack (m²) so that a cell centre exactly on a capsule's
-#: surface counts as inside, the same way in the fast and the literal tests
-EPS2 = 1e-12
+__all__ = ["crossover_mask", "PlanResult", "plan", "joint_trajectory", "dual_fill", "backtrack", "MOVES"]
 #: the six face moves (Step 3: one component along one axis)
 MOVES = np.array([[1, 0, 0], [-1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1], [0, 0, -1]])
 
 
-# ---------------------------------------------------------------- discretisation (Fig. 11, 12)
-@dataclass(frozen=True)
-class Workspace:
-    """A scene discretised for a robot (Fig. 11).
-
-    Attributes
-    ----------
-    grid : WorkspaceGrid
-    obstacles : ndarray of bool, (F, C, H)
-        Cells an obstacle box overlaps (-1 in the paper's matrices).
-    start_q : (θ1, θ2, d)
-        Start configuration.
-    start_cell, goal_cell : (3,) int arrays
-        The cell holding the start's end-effector point and the goal cell.
-    start_solution : int
-        1 or 2, the arrival solution of the start configuration.
-    goal : (x, y, z)
-        The goal point, frame 0.
-    """
-
-    grid: WorkspaceGrid
-    obstacles: np.ndarray
-    start_q: tuple[float, float, float]
-    start_cell: np.ndarray
-    start_solution: int
-    goal_cell: np.ndarray
-    goal: tuple[float, float, float]
-
-    def matrices(self) -> np.ndarray:
-        """The two matrices of Fig. 12 before the fill, (2, F, C, H) int32.
-
-        -1 obstacle, -2 the start (in its solution's matrix only), -3 the goal
-        (in both), 0 elsewhere.
-        """
-        m = np.where(self.obstacles, -1, 0).astype(np.int32)
-        m = np.stack([m, m.copy()])
-        m[(slice(None),) + tuple(self.goal_cell)] = -3
-        m[(self.start_solution - 1,) + tuple(self.start_cell)] = -2
-        return m
-
-
-def discretize(robot: Scara, scene: Scene, *, goal=None, start=None,
-               memory_limit: int | None = DEFAULT_MEMORY_LIMIT) -> Workspace:
-    """Put a scene into the matrix (Figs. 9-11): obstacles -1, start -2, goal -3.
-
-    Raises
-    ------
-    ValueError
-        Start outside the joint limits, start or goal outside the grid, an
-        obstacle overlapping the fixed base column, or a grid over the
-        memory limit (raised before the grid is allocated).
-    """
-    goal = scene.goal if goal is None else tuple(float(v) for v in goal)
-    start = scene.start if start is None else tuple(float(v) for v in start)
-    if len(goal) != 3 or not all(math.isfinite(v) for v in goal):
-        raise ValueError(f"goal must be three finite numbers (x, y, z) in metres, got {goal!r}")
-    if len(start) != 3 or not all(math.isfinite(v) for v in start):
-        raise ValueError(f"start must be three finite numbers (θ1, θ2, d), got {start!r}")
-    if not robot.joints_within_limits(*start):
-        raise ValueError(f"start configuration (θ1 = {math.degrees(start[0]):.2f}°, "
-                         f"θ2 = {math.degrees(start[1]):.2f}°, d = {start[2]:.4f} m) is outside the joint limits")
-    grid = WorkspaceGrid.for_robot(robot, scene.cell_size, c1=scene.c1, c2=scene.c2, memory_limit=memory_limit)
-    obstacles = grid.voxelize(scene.obstacles)
-    _check_base(robot, grid, scene.obstacles)
-    p_start = robot.fk(*start)
-    try:
-        start_cell = grid.to_cell(*p_start)
-    except ValueError as exc:
-        raise ValueError(f"start: {exc}") from None
-    try:
-        goal_cell = grid.to_cell(*goal)
-    except ValueError as exc:
-        raise ValueError(f"goal: {exc}") from None
-    return Workspace(grid=grid, obstacles=obstacles, start_q=start, start_cell=start_cell,
-                     start_solution=int(solution_of(start[1])), goal_cell=goal_cell, goal=goal)
-
-
-def _check_base(robot: Scara, grid: WorkspaceGrid, boxes) -> None:
-    """An obstacle that overlaps the fixed base column is an error in the scene."""
-    base = robot.links.get("base")
-    if base is None:
-        return
-    p0, p1 = np.asarray(base.p0, float), np.asarray(base.p1, float)
-    for box in boxes:
-        # closest point of the box to the base axis, sampled finely along the axis
-        t = np.linspace(0.0, 1.0, 64)[:, None]
-        axis = p0 + t * (p1 - p0)
-        closest = np.clip(axis, box.lo, box.hi)
-        if np.min(np.sum((axis - closest) ** 2, axis=1)) < base.radius**2:
-            raise ValueError(f"obstacle {box.name or box} overlaps the robot's fixed base column "
-                             f"(radius {base.radius} m around the z0 axis): move it away from the base")
-
-
-# ---------------------------------------------------------------- collision masks
-@dataclass(frozen=True)
-class ColumnIK:
-    """Inverse kinematics of every column (f, c), both solutions.
-
-    ``theta1``, ``theta2``: (2, F, C) radians (NaN out of reach);
-    ``reason``: (2, F, C) :class:`IKReason` codes of the angle checks;
-    ``d``: (H,) the stroke each layer needs; ``d_ok``: (H,) bool.
-    """
-
-    theta1: np.ndarray
-    theta2: np.ndarray
-    reason: np.ndarray
-    d: np.ndarray
-    d_ok: np.ndarray
-
-    def reason_at(self, k: int, f: int, c: int, h: int) -> IKReason:
-        """The IK reason code of solution ``k`` (0 or 1) at one cell."""
-        r = IKReason(int(self.reason[k, f, c]))
-        if r == IKReason.OK and not self.d_ok[h]:
-            return IKReason.D_LIMIT
-        return r
-
-
-def column_ik(robot: Scara, grid: WorkspaceGrid) -> ColumnIK:
-    """IK (eq. 23) for every column and layer, exploiting that θ1, θ2 depend on
-    (x, y) only and d on z only."""
-    F, C, H = grid.shape
-    f, c = np.meshgrid(np.arange(F), np.arange(C), indexing="ij")
-    p = grid.e_to_0(grid.cell_to_e(f, c, 0))
-    z_mid = robot.b - robot.e - 0.5 * (robot.d_limits[0] + robot.d_limits[1])
-    q, valid, reason = robot.ik(p[..., 0], p[..., 1], z_mid)
-    z_h = grid.e_to_0(grid.cell_to_e(0, 0, np.arange(H)))[:, 2]
-    d_h = np.asarray(numeric()["d"](z_h, robot.b, robot.e), dtype=float)      # eq. 23: d(z)
-    return ColumnIK(theta1=q[..., 0], theta2=q[..., 1], reason=reason, d=d_h,
-                    d_ok=robot.within(d_h, robot.d_limits))
-
-
+# ---------------------------------------------------------------- the crossover band
 def crossover_mask(theta2: np.ndarray, crossover_deg: float) -> np.ndarray:
     """True where θ2 lies within ±crossover_deg of 0° or 180° (the paper's 10° band)."""
     band = math.radians(crossover_deg)
@@ -187,122 +54,8 @@ def crossover_mask(theta2: np.ndarray, crossover_deg: float) -> np.ndarray:
     return (t <= band + 1e-7) | (t >= math.pi - band - 1e-7)
 
 
-def _seg_dist2(px, py, ax, ay, bx, by):
-    """Squared distance from points (px, py) to segments a-b, broadcasting."""
-    ux, uy = bx - ax, by - ay
-    L2 = ux * ux + uy * uy
-    t = ((px - ax) * ux + (py - ay) * uy) / np.where(L2 > 0, L2, 1.0)
-    t = np.clip(t, 0.0, 1.0)
-    dx, dy = px - ax - t * ux, py - ay - t * uy
-    return dx * dx + dy * dy
-
-
-def collision_masks(robot: Scara, grid: WorkspaceGrid, obstacles: np.ndarray, *,
-                    ik: ColumnIK | None = None, chunk: int = 4_000_000) -> np.ndarray:
-    """Where each solution can be without collision, for all cells at once.
-
-    Parameters
-    ----------
-    robot : Scara
-    grid : WorkspaceGrid
-    obstacles : ndarray of bool, (F, C, H)
-    ik : ColumnIK, optional
-        Precomputed :func:`column_ik`.
-    chunk : int
-        Bound on the number of point-segment pairs evaluated at once (memory).
-
-    Returns
-    -------
-    free : ndarray of bool, (2, F, C, H)
-        ``free[k]`` is where the end effector can be with solution ``k + 1``:
-        the IK is valid there (eq. 23) and no link overlaps an obstacle cell.
-    """
-    F, C, H = grid.shape
-    ik = column_ik(robot, grid) if ik is None else ik
-    col_ok = ik.reason == IKReason.OK                                   # (2, F, C)
-    free = col_ok[..., None] & ik.d_ok[None, None, None, :] & ~obstacles[None]
-    y_f, x_c, z_h = grid.axes_0()
-    occupied = obstacles
-
-    # -- links 1 and 2: horizontal capsules, depend on (f, c) and the solution only
-    t1 = np.where(col_ok, ik.theta1, 0.0)
-    t2 = np.where(col_ok, ik.theta2, 0.0)
-    segs = robot.link_segments(t1, t2, 0.0)
-    arm_hit = np.zeros((2, F, C), dtype=bool)
-    for name, cap in robot.links.items():
-        if cap.frame not in (1, 2):
-            continue
-        p0, p1, r = segs[name]
-        z_link = float(p0[0, 0, 0, 2])
-        # per obstacle column, the largest horizontal slack r² - Δz² over its obstacle layers
-        dz2 = (z_h - z_link) ** 2
-        slack = np.where(occupied & (dz2 <= r * r + EPS2)[None, None, :], r * r - dz2[None, None, :], -np.inf)
-        slack = slack.max(axis=2)                                       # (F, C)
-        of, oc = np.nonzero(np.isfinite(slack))
-        if of.size == 0:
-            continue
-        ox, oy, os2 = x_c[oc], y_f[of], slack[of, oc] + EPS2
-        kk, ff, cc = np.nonzero(col_ok & ~arm_hit)
-        if kk.size == 0:
-            continue
-        ax, ay = p0[kk, ff, cc, 0], p0[kk, ff, cc, 1]
-        bx, by = p1[kk, ff, cc, 0], p1[kk, ff, cc, 1]
-        hit = np.zeros(kk.size, dtype=bool)
-        step = max(1, chunk // max(1, of.size))
-        for i in range(0, kk.size, step):
-            s = slice(i, i + step)
-            d2 = _seg_dist2(ox[None, :], oy[None, :], ax[s, None], ay[s, None], bx[s, None], by[s, None])
-            hit[s] = np.any(d2 <= os2[None, :], axis=1)
-        arm_hit[kk[hit], ff[hit], cc[hit]] = True
-    free &= ~arm_hit[..., None]
-
-    # -- the quill: vertical capsule above the end effector, the same for both solutions
-    cap = robot.links.get("link3")
-    if cap is not None:
-        # frame 3 has z pointing down: frame-0 heights z_ee - p.z
-        lo = -max(cap.p0[2], cap.p1[2])
-        hi = -min(cap.p0[2], cap.p1[2])
-        quill_hit = _quill_collisions(occupied, grid, lo, hi, cap.radius)
-        free &= ~quill_hit[None]
-    return free
-
-
-def _quill_collisions(occupied: np.ndarray, grid: WorkspaceGrid, lo: float, hi: float, r: float) -> np.ndarray:
-    """(F, C, H) True where a vertical capsule from z_ee + lo to z_ee + hi
-    (radius r) above the cell's centre meets an obstacle cell or leaves the matrix."""
-    F, C, H = grid.shape
-    s, dz = grid.relation, grid.dz
-    m = int(math.floor(r / s + 1e-9))
-    # out of the matrix counts as obstacle: pad every side
-    kmin_all, kmax_all = [], []
-    offsets = []
-    for u in range(-m, m + 1):
-        for v in range(-m, m + 1):
-            h2 = (u * u + v * v) * s * s
-            if h2 > r * r + EPS2:
-                continue
-            w = math.sqrt(r * r + EPS2 - h2)
-            kmin = math.ceil((lo - w) / dz - 1e-9)
-            kmax = math.floor((hi + w) / dz + 1e-9)
-            offsets.append((u, v, kmin, kmax))
-            kmin_all.append(kmin)
-            kmax_all.append(kmax)
-    pad_lo, pad_hi = max(0, -min(kmin_all)), max(0, max(kmax_all))
-    occ = np.ones((F + 2 * m, C + 2 * m, H + pad_lo + pad_hi), dtype=bool)
-    occ[m:m + F, m:m + C, pad_lo:pad_lo + H] = occupied
-    # prefix sums along h: obstacles in layers [h + kmin, h + kmax] of a column
-    cs = np.zeros(occ.shape[:2] + (occ.shape[2] + 1,), dtype=np.int32)
-    np.cumsum(occ, axis=2, out=cs[..., 1:])
-    hit = np.zeros((F, C, H), dtype=bool)
-    hh = np.arange(H) + pad_lo
-    for u, v, kmin, kmax in offsets:
-        block = cs[m + u:m + u + F, m + v:m + v + C]
-        hit |= (block[..., hh + kmax + 1] - block[..., hh + kmin]) > 0
-    return hit
-
-
 # ---------------------------------------------------------------- the dual fill (Steps 1-6)
-def dual_fill(free: np.ndarray, cross: np.ndarray, start_elbow, start_cell, goal_cell):
+def dual_fill(free: np.ndarray, cross: np.ndarray, start_elbow, start_cell, goal_cell, *, edges=None):
     """Steps 1-6: level-by-level fill of the two matrices with elbow crossings.
 
     Parameters
@@ -310,11 +63,15 @@ def dual_fill(free: np.ndarray, cross: np.ndarray, start_elbow, start_cell, goal
     free : ndarray of bool, (2, F, C, H)
         Where each elbow can be (``free[elbow.index]``), e.g. from
         :func:`scara_lib.collision.collision_masks`.
-    cross : ndarray of bool, (F, C)
-        Columns in the crossover band (a state there is marked in the other
-        matrix too, with the same value, where that one is free).
+    cross : ndarray of bool, (F, C) or (F, C, H)
+        Columns (or cells) in the crossover band (a state there is marked in
+        the other matrix too, with the same value, where that one is free).
     start_elbow : Elbow (or 1 / 2)
     start_cell, goal_cell : (f, c, h)
+    edges : ndarray of bool, (2, 6, F, C, H), optional
+        Which moves are allowed (``edges[k, i, f, c, h]``: from (f, c, h) by
+        ``MOVES[i]`` with elbow ``k``); by default every move into a free cell
+        (the paper's model).  The safe planner passes its swept-motion masks.
 
     Returns
     -------
@@ -342,9 +99,14 @@ def dual_fill(free: np.ndarray, cross: np.ndarray, start_elbow, start_cell, goal
     freep = np.zeros((2,) + P, dtype=bool)
     freep[:, 1:-1, 1:-1, 1:-1] = free
     crossp = np.zeros(P, dtype=bool)
-    crossp[1:-1, 1:-1, 1:-1] = cross[..., None] & free[0] & free[1]
+    crossp[1:-1, 1:-1, 1:-1] = (cross[..., None] if cross.ndim == 2 else cross) & free[0] & free[1]
     freef = freep.reshape(-1)
     crossf = np.concatenate([crossp.reshape(-1)] * 2)
+    if edges is not None:
+        # (state, move) -> allowed, padded like the states; rows are flat states
+        edgep = np.zeros((2,) + P + (6,), dtype=bool)
+        edgep[:, 1:-1, 1:-1, 1:-1] = np.moveaxis(edges, 1, -1)
+        edgef = edgep.reshape(-1, 6)
     dist = np.full(2 * Pn, -1, dtype=np.int32)
     strides = np.array([P[1] * P[2], P[2], 1])
     offs = (MOVES @ strides).astype(np.int64)
@@ -359,7 +121,8 @@ def dual_fill(free: np.ndarray, cross: np.ndarray, start_elbow, start_cell, goal
             reached_at = level
             break
         level += 1
-        nb = (frontier[:, None] + offs[None, :]).ravel()
+        nb = frontier[:, None] + offs[None, :]
+        nb = nb[edgef[frontier]] if edges is not None else nb.ravel()
         nb = nb[freef[nb]]
         nb = nb[dist[nb] < 0]
         dist[nb] = level                          # duplicates write the same value
@@ -375,7 +138,8 @@ def dual_fill(free: np.ndarray, cross: np.ndarray, start_elbow, start_cell, goal
 
 
 # ---------------------------------------------------------------- backtracking (Step 7)
-def backtrack(dist: np.ndarray, cross_ok: np.ndarray, start_elbow, start_cell, goal_cell) -> np.ndarray:
+def backtrack(dist: np.ndarray, cross_ok: np.ndarray, start_elbow, start_cell, goal_cell, *,
+              edges=None) -> np.ndarray:
     """Step 7: backtrack from the goal through decreasing values, switching
     matrix where needed; among shortest paths the one with fewest switches.
 
@@ -383,10 +147,12 @@ def backtrack(dist: np.ndarray, cross_ok: np.ndarray, start_elbow, start_cell, g
     ----------
     dist : ndarray of int32, (2, F, C, H)
         The filled matrices of :func:`dual_fill` (-1 never reached).
-    cross_ok : ndarray of bool, (F, C)
-        The crossover columns given to :func:`dual_fill`.
+    cross_ok : ndarray of bool, (F, C) or (F, C, H)
+        The crossover columns (or cells) given to :func:`dual_fill`.
     start_elbow : Elbow (or 1 / 2)
     start_cell, goal_cell : (f, c, h); the goal must have been reached.
+    edges : ndarray of bool, (2, 6, F, C, H), optional
+        The allowed moves given to :func:`dual_fill`; the path uses no other.
 
     Returns
     -------
@@ -405,7 +171,10 @@ def backtrack(dist: np.ndarray, cross_ok: np.ndarray, start_elbow, start_cell, g
     K, F, C, H = dist.shape
     N = F * C * H
     d = dist.reshape(-1)
-    cross_f = np.broadcast_to(cross_ok[..., None], (F, C, H)).reshape(-1)
+    cross_f = np.broadcast_to(cross_ok[..., None] if cross_ok.ndim == 2 else cross_ok, (F, C, H)).reshape(-1)
+    # edge_f[i][state]: the move MOVES[i] out of that state is allowed
+    edge_f = (np.ones((6, 2 * N), dtype=bool) if edges is None
+              else np.ascontiguousarray(np.moveaxis(edges, 1, 0).reshape(6, -1)))
     strides = np.array([C * H, H, 1])
     offs = MOVES @ strides
     g = int(np.dot(goal_cell, strides))
@@ -420,11 +189,11 @@ def backtrack(dist: np.ndarray, cross_ok: np.ndarray, start_elbow, start_cell, g
     def neighbours(states, v):
         cell = np.stack(np.unravel_index(states % N, (F, C, H)), axis=-1)
         out = []
-        for mv, off in zip(MOVES, offs):
+        for i, (mv, off) in enumerate(zip(MOVES, offs)):
             n = cell - mv
             ok = np.all((n >= 0) & (n < shape), axis=1)
             cand = states[ok] - off
-            out.append(cand[d[cand] == v])
+            out.append(cand[(d[cand] == v) & edge_f[i][cand]])
         return np.unique(np.concatenate(out))
 
     # 1. the states on shortest paths, level by level from the goal
@@ -443,12 +212,12 @@ def backtrack(dist: np.ndarray, cross_ok: np.ndarray, start_elbow, start_cell, g
         S = level[v]
         cell = np.stack(np.unravel_index(S % N, (F, C, H)), axis=-1)
         best = np.full(S.size, INF, dtype=np.int32)
-        for mv, off in zip(MOVES, offs):
+        for i, (mv, off) in enumerate(zip(MOVES, offs)):
             n = cell - mv
             ok = np.all((n >= 0) & (n < shape), axis=1)
             idx = np.flatnonzero(ok)
             pn = S[idx] - off
-            hit = d[pn] == v - 1
+            hit = (d[pn] == v - 1) & edge_f[i][pn]
             best[idx[hit]] = np.minimum(best[idx[hit]], sw_arr[pn[hit]])
         sw_arr[S] = best
         p = np.where(S >= N, S - N, S + N)
@@ -463,9 +232,10 @@ def backtrack(dist: np.ndarray, cross_ok: np.ndarray, start_elbow, start_cell, g
         here = sw_arr[state]
         cell = np.array(np.unravel_index(state % N, (F, C, H)))
         nxt = None
-        for mv, off in zip(MOVES, offs):
+        for i, (mv, off) in enumerate(zip(MOVES, offs)):
             n = cell - mv
-            if np.all((n >= 0) & (n < shape)) and d[state - off] == v - 1 and sw_arr[state - off] == here:
+            if (np.all((n >= 0) & (n < shape)) and d[state - off] == v - 1 and sw_arr[state - off] == here
+                    and edge_f[i][state - off]):
                 nxt = state - off
                 break
         if nxt is None:
@@ -508,10 +278,26 @@ class PlanResult:
         Number of elbow changes on the path.
     reason : str
         Why the goal was not reached ("" when reached).
-    cross : ndarray (F, C) bool
-        Columns in the crossover band where both matrices are linked.
-    timings : dict
+    cross : ndarray (F, C) bool, or (F, C, H) in safe mode
+        Where the two matrices are linked: the crossover band's columns (in
+        safe mode, the cells whose elbow change keeps the margin).
+    n_reached : int
+        States (cell, elbow) the fill reached.
+    crossover_deg : float
+        The half-width of the crossover band used, degrees.
+    safe, margin : bool, float
+        The mode planned in, and the clearance (m) safe mode had to keep.
+    clearance : float
+        Certified lower bound (metres) of the clearance of the executed motion
+        on the real geometry (:func:`~scara_lib.collision.verify_motion`;
+        in safe mode at least ``margin``, which the masks certified); negative:
+        the path collides that deep.  NaN when not reached.
+    motion : MotionCheck or None
+        The full check of the executed motion (worst point, per segment).
+    timings : mapping
         Seconds spent in "discretisation", "masks", "fill", "backtrack".
+
+    All arrays are read-only.
     """
 
     reached: bool
@@ -527,7 +313,19 @@ class PlanResult:
     reason: str
     cross: np.ndarray
     n_reached: int
+    crossover_deg: float = 10.0
+    safe: bool = False
+    margin: float = 0.0
+    clearance: float = math.nan
+    motion: MotionCheck | None = None
     timings: dict = field(default_factory=dict)
+
+    def __post_init__(self):
+        # results are read-only, like FloodFillResult's: a plot or a student
+        # cannot change what the planner found
+        for name in ("cells", "joints", "points", "values", "free", "cross"):
+            getattr(self, name).setflags(write=False)
+        object.__setattr__(self, "timings", MappingProxyType(dict(self.timings)))
 
     @property
     def path_length(self) -> float:
@@ -540,11 +338,15 @@ class PlanResult:
         """One line: iterations, length and elbow switches (or the reason)."""
         if not self.reached:
             return f"goal not reached: {self.reason} ({self.n_reached} cells reached)"
-        return (f"reached in {self.iterations} iterations, path length {self.path_length:.3f} m, "
+        line = (f"reached in {self.iterations} iterations, path length {self.path_length:.3f} m, "
                 f"{self.switches} elbow switch{'es' if self.switches != 1 else ''}")
+        if self.motion is not None and self.clearance < 0:
+            line += "; on the real arm it " + self.motion.describe()
+        return line
 
 
 def plan(robot: Scara, scene: Scene, *, goal=None, start=None, crossover_deg: float = 10.0,
+         safe: bool = False, margin: float = 0.0, tolerance: float = 5e-4,
          memory_limit: int | None = DEFAULT_MEMORY_LIMIT) -> PlanResult:
     """Plan the end effector from the start configuration to the goal (Steps 1-7).
 
@@ -559,54 +361,130 @@ def plan(robot: Scara, scene: Scene, *, goal=None, start=None, crossover_deg: fl
     crossover_deg : float
         Half-width of the band around θ2 = 0° and 180° where the two
         matrices are linked (the paper uses 10°).
+    safe : bool
+        False (default): the paper's cell model, exactly (a link occupies the
+        cells whose centres lie in its capsule; moves are not checked).  True:
+        every cell and every move of the returned path keeps at least
+        ``margin`` clearance on the real geometry along its executed motion
+        (:mod:`scara_lib.collision.swept`), by construction.
+    margin : float
+        Clearance the safe planner keeps, metres (>= 0; only with ``safe``).
+    tolerance : float
+        Largest displacement of a link point between two samples of a motion
+        (safe masks and :func:`~scara_lib.collision.verify_motion`), metres.
     memory_limit : int or None
         Bytes the grid may need; a larger grid raises before allocation.
 
     Returns
     -------
     PlanResult
+        In both modes ``clearance`` and ``motion`` say how close the executed
+        path comes to the obstacles on the real geometry.
 
     Raises
     ------
     ValueError
-        Start outside the joint limits or in collision, start or goal
-        outside the grid, an obstacle on the base, a bad ``crossover_deg``,
-        or a grid over the memory limit.
+        Start outside the joint limits (or, in paper mode, in collision),
+        start or goal outside the grid, an obstacle on the base, a bad
+        ``crossover_deg``, ``margin`` or ``tolerance``, or a grid over the
+        memory limit.
     """
     if not (isinstance(crossover_deg, (int, float)) and 0 <= crossover_deg <= 90):
         raise ValueError(f"crossover_deg must be a number of degrees in [0, 90], got {crossover_deg!r}")
+    if not isinstance(safe, (bool, np.bool_)):
+        raise ValueError(f"safe must be True or False, got {safe!r}")
+    if isinstance(margin, bool) or not isinstance(margin, (int, float, np.integer, np.floating)) \
+            or not (math.isfinite(margin) and margin >= 0):
+        raise ValueError(f"margin must be a clearance in metres, >= 0, got {margin!r}")
+    if isinstance(tolerance, bool) or not isinstance(tolerance, (int, float, np.integer, np.floating)) \
+            or not (math.isfinite(tolerance) and tolerance > 0):
+        raise ValueError(f"tolerance must be a positive distance in metres, got {tolerance!r}")
+    if margin and not safe:
+        raise ValueError("margin is kept only by the safe planner: pass safe=True as well")
     t0 = time.perf_counter()
     ws = discretize(robot, scene, goal=goal, start=start, memory_limit=memory_limit)
     grid = ws.grid
     t1 = time.perf_counter()
     ik = column_ik(robot, grid)
-    free = collision_masks(robot, grid, ws.obstacles, ik=ik)
     both = (ik.reason == IKReason.OK).all(axis=0)
-    cross = crossover_mask(np.where(np.isnan(ik.theta2[0]), 0.0, ik.theta2[0]), crossover_deg) & both
+    band = crossover_mask(np.where(np.isnan(ik.theta2[0]), 0.0, ik.theta2[0]), crossover_deg) & both
+    start_elbow = ws.start_elbow
+    state0 = (start_elbow.index,) + tuple(int(v) for v in ws.start_cell)
+    edges = None
+    if safe:
+        masks = safe_masks(robot, grid, scene.obstacles, ik, band, margin=margin, tolerance=tolerance)
+        free, cross = masks.free, masks.swing
+        start_cl = verify_motion(robot, scene.obstacles, [ws.start_q], tolerance=tolerance).clearance
+        edges = _edges_from_start(robot, scene.obstacles, ik, masks, ws, margin, tolerance)
+    else:
+        free, cross = collision_masks(robot, grid, ws.obstacles, ik=ik), band
+        if not free[state0]:
+            raise ValueError(_start_problem(robot, ws, ik, free))
     t2 = time.perf_counter()
-    sk = ws.start_solution - 1
-    sc = tuple(ws.start_cell)
-    if not free[(sk,) + sc]:
-        raise ValueError(_start_problem(robot, ws, ik, free))
-    dist, reached_at, _ = dual_fill(free, cross, Elbow.from_index(sk), ws.start_cell, ws.goal_cell)
+    if safe and start_cl < margin:
+        dist, reached_at = np.full(free.shape, -1, np.int32), None
+        dist[state0] = 0
+    else:
+        dist, reached_at, _ = dual_fill(free, cross, start_elbow, ws.start_cell, ws.goal_cell, edges=edges)
     t3 = time.perf_counter()
     values = ws.matrices()
     mark = dist > 0
     values[mark] = dist[mark]
     n_reached = int(np.count_nonzero(dist >= 0))
+    common = dict(values=values, free=free, grid=grid, workspace=ws, cross=cross, n_reached=n_reached,
+                  crossover_deg=float(crossover_deg), safe=bool(safe), margin=float(margin))
     if reached_at is None:
         reason = _goal_problem(ws, ik, free)
-        e3 = np.zeros((0, 3))
-        return PlanResult(False, None, np.zeros((0, 4), np.int64), e3, e3, values, free, grid, ws, 0,
-                          reason, cross, n_reached,
-                          {"discretisation": t1 - t0, "masks": t2 - t1, "fill": t3 - t2, "backtrack": 0.0})
-    cells = backtrack(dist, cross, Elbow.from_index(sk), ws.start_cell, ws.goal_cell)
+        if safe:
+            reason = (f"the start configuration keeps only {start_cl * 1e3:.1f} mm of clearance, less than "
+                      f"the margin of {margin * 1e3:.1f} mm" if start_cl < margin else _safe_problem(reason, margin))
+        return PlanResult(reached=False, iterations=None, cells=np.zeros((0, 4), np.int64),
+                          joints=np.zeros((0, 3)), points=np.zeros((0, 3)), switches=0, reason=reason,
+                          clearance=math.nan, motion=None, **common,
+                          timings={"discretisation": t1 - t0, "masks": t2 - t1, "fill": t3 - t2,
+                                   "backtrack": 0.0, "verify": 0.0})
+    cells = backtrack(dist, cross, start_elbow, ws.start_cell, ws.goal_cell, edges=edges)
     joints = _joints_of(robot, grid, ik, cells, ws.start_q)
     t4 = time.perf_counter()
+    motion = verify_motion(robot, scene.obstacles, joints, tolerance=tolerance)
+    # both are certified lower bounds; in safe mode the masks certified every motion >= margin
+    clearance = max(motion.clearance, float(margin)) if safe else motion.clearance
+    t5 = time.perf_counter()
     switches = int(np.count_nonzero(np.diff(cells[:, 3]) != 0))
-    return PlanResult(True, int(reached_at), cells, joints, robot.fk(*joints.T), values, free, grid, ws,
-                      switches, "", cross, n_reached,
-                      {"discretisation": t1 - t0, "masks": t2 - t1, "fill": t3 - t2, "backtrack": t4 - t3})
+    return PlanResult(reached=True, iterations=int(reached_at), cells=cells, joints=joints,
+                      points=robot.fk(*joints.T), switches=switches, reason="",
+                      clearance=float(clearance), motion=motion, **common,
+                      timings={"discretisation": t1 - t0, "masks": t2 - t1, "fill": t3 - t2,
+                               "backtrack": t4 - t3, "verify": t5 - t4})
+
+
+def _edges_from_start(robot, boxes, ik: ColumnIK, masks, ws: Workspace, margin, tolerance) -> np.ndarray:
+    """The safe masks' moves, with the moves out of the start taken from the start
+    configuration itself (not the start cell's centre, which the robot is not at)."""
+    edges = masks.edges.copy()
+    k = ws.start_elbow.index
+    cell = np.asarray(ws.start_cell)
+    F, C, H = ws.grid.shape
+    for i, mv in enumerate(MOVES):
+        n = cell + mv
+        edges[(k, i) + tuple(cell)] = False
+        if not (np.all(n >= 0) and np.all(n < (F, C, H)) and masks.free[(k,) + tuple(n)]):
+            continue
+        q_n = (ik.theta1[k, n[0], n[1]], ik.theta2[k, n[0], n[1]], ik.d[n[2]])
+        cl = verify_motion(robot, boxes, [ws.start_q, q_n], tolerance=tolerance).clearance
+        edges[(k, i) + tuple(cell)] = cl >= margin
+    return edges
+
+
+def _safe_problem(reason: str, margin: float) -> str:
+    """The paper-model reason, said for the safe planner."""
+    keep = f"keeps a clearance of {margin * 1e3:.1f} mm" if margin else "stays clear of the obstacles"
+    if reason.startswith("no solution is free at the goal"):
+        return f"safe mode: no configuration at the goal {keep} on the real geometry"
+    if reason.startswith("the goal is cut off"):
+        return (f"safe mode: no motion that {keep} on the real geometry leads to the goal "
+                "(a passage is narrower than the arm plus the margin, or the elbow cannot change)")
+    return reason
 
 
 def _joints_of(robot, grid, ik: ColumnIK, cells, start_q) -> np.ndarray:
@@ -618,14 +496,14 @@ def _joints_of(robot, grid, ik: ColumnIK, cells, start_q) -> np.ndarray:
 
 
 def _start_problem(robot, ws: Workspace, ik: ColumnIK, free) -> str:
-    k = ws.start_solution - 1
+    k = ws.start_elbow.index
     f, c, h = (int(v) for v in ws.start_cell)
     q = ws.start_q
     where = (f"start configuration (θ1 = {math.degrees(q[0]):.2f}°, θ2 = {math.degrees(q[1]):.2f}°, "
              f"d = {q[2]:.4f} m) in cell (f, c, h) = ({f}, {c}, {h}), solution {k + 1}")
     if ws.obstacles[f, c, h]:
         return f"{where}: the end effector is inside an obstacle"
-    r = ik.reason_at(k, f, c, h)
+    r = ik.reason_at(ws.start_elbow, f, c, h)
     if r != IKReason.OK:
         return f"{where}: the cell's centre is not reachable with this elbow ({r.label})"
     return f"{where}: the robot's links collide with an obstacle there"
@@ -635,7 +513,7 @@ def _goal_problem(ws: Workspace, ik: ColumnIK, free) -> str:
     f, c, h = (int(v) for v in ws.goal_cell)
     if ws.obstacles[f, c, h]:
         return "the goal is inside an obstacle"
-    reasons = [ik.reason_at(k, f, c, h) for k in (0, 1)]
+    reasons = [ik.reason_at(elbow, f, c, h) for elbow in Elbow]
     if all(r == IKReason.OUT_OF_REACH for r in reasons):
         return "the goal is outside the robot's reach"
     if all(r != IKReason.OK for r in reasons):

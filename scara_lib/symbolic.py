@@ -41,7 +41,7 @@ sigma = sp.Symbol("sigma", real=True)
 __all__ = [
     "theta1", "theta2", "d", "a", "b", "c", "e", "c1", "c2", "c3", "x", "y", "z", "sigma",
     "rot_x", "rot_z", "trans", "T1", "T2", "T3", "end_effector", "T0", "T0_inverse",
-    "T0_transpose_error", "to_e", "fk_xyz", "ik_solution", "fk_ik_residual",
+    "T0_transpose_error", "to_e", "fk_xyz", "horizontal_reach", "ik_solution", "fk_ik_residual",
 ]
 
 
@@ -103,6 +103,18 @@ def fk_xyz() -> tuple[sp.Expr, sp.Expr, sp.Expr]:
     """The three forward-kinematics expressions ``(x, y, z)`` of eq. (8)."""
     p = end_effector()
     return p[0], p[1], p[2]
+
+
+@lru_cache(maxsize=None)
+def horizontal_reach() -> sp.Expr:
+    """Distance of the end effector from the z0 axis, ``sqrt(x² + y²)`` of eq. (8).
+
+    sympy simplifies it to ``sqrt(a² + c² + 2ac·cos θ2)``: the outer reach is
+    its value at θ2 = 0 (the stretched arm, ``a + c``), the inner one at
+    θ2 = π (``|a - c|``).
+    """
+    X, Y, _ = fk_xyz()
+    return sp.sqrt(sp.trigsimp(sp.expand(X**2 + Y**2)))
 
 
 # ---------------------------------------------------------------- workspace frame "e"

@@ -26,12 +26,13 @@ from pathlib import Path
 import numpy as np
 
 from .floodfill import DESTINATION, FREE, OBSTACLE, ROBOT, WallMaze
+from .resources import data_dir
 
 __all__ = ["WORLDS_DIR", "FOOTPRINTS", "FIG3_BOXES", "world_path", "list_worlds", "load_world", "parse_world",
            "load_maze", "parse_maze", "rasterize_boxes", "place_robot", "format_matrix"]
 
-#: the repository's folder of flood-fill worlds
-WORLDS_DIR = Path(__file__).resolve().parent.parent / "data" / "worlds"
+#: the folder of flood-fill worlds, ``data/worlds`` (see :func:`scara_lib.resources.data_dir`)
+WORLDS_DIR = data_dir() / "worlds"
 
 #: a few robot footprints (True = robot cell), for the widgets and tests
 FOOTPRINTS = {

@@ -29,8 +29,8 @@ def test_every_scene_file_loads(path):
     assert s.cell_size > 0 and all(isinstance(o, Box) for o in s.obstacles)
 
 
-def test_cobra600_numbers():
-    r = load_robot("cobra600")
+def test_cobra600_numbers(cobra):
+    r = cobra
     assert (r.a, r.c) == (0.325, 0.275)
     assert math.isclose(r.b - r.e, 0.387)
     assert r.d_limits == (0.0, 0.210)

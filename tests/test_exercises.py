@@ -11,7 +11,7 @@ import contextlib
 import io
 import json
 import math
-from pathlib import Path
+import types
 
 import numpy as np
 import pytest
@@ -19,12 +19,12 @@ import sympy as sp
 
 from scara_lib import IKReason, exercises as ex
 from scara_lib import symbolic as S
+from scara_lib.execute_notebooks import NOTEBOOKS
+from scara_lib.floodfill import flood_fill
+from scara_lib.kinematics import Elbow
 
 
 # =============================================================== right solutions: the notebooks' own
-NOTEBOOKS = Path(__file__).resolve().parents[1] / "notebooks"
-
-
 def _notebook_solutions() -> dict:
     """Run the exercise cells of notebooks 01-05 (solutions included, self-checks left
     out), each notebook in a namespace of its own, and collect what they define: the
@@ -42,42 +42,22 @@ def _notebook_solutions() -> dict:
     return found
 
 
-NB = _notebook_solutions()
-neighbours, iteration_counts, backtrack, fill = (NB[k] for k in ("neighbours", "iteration_counts",
-                                                                 "backtrack", "fill"))
-footprint_of, is_markable, footprint_fill = NB["footprint_of"], NB["is_markable"], NB["footprint_fill"]
-arrival_solution, derive_T2, ik_branch = NB["arrival_solution"], NB["derive_T2"], NB["ik_branch"]
-cell_to_point, point_to_cell = NB["cell_to_point"], NB["point_to_cell"]
-in_crossover_band, fewest_switches_path = NB["in_crossover_band"], NB["fewest_switches_path"]
+@pytest.fixture(scope="module")
+def nb() -> dict:
+    """What the exercise cells of notebooks 01-05 define (run once for this module)."""
+    return _notebook_solutions()
 
 
 # =============================================================== wrong solutions
+# (those built on a right solution are made by the fixture `wrong` below)
 def neighbours_no_edges(cell, shape, connectivity=1):
     r, c = cell
     return [(r - 1, c), (r, c - 1), (r, c + 1), (r + 1, c)]
 
 
-def neighbours_four_always(cell, shape, connectivity=1):
-    return neighbours(cell, shape, 1)
-
-
-def iteration_counts_swapped(world):
-    n4, n8 = iteration_counts(world)
-    return n8, n4
-
-
 def iteration_counts_same(world):
-    from scara_lib.floodfill import flood_fill
     n = flood_fill(world).iterations
     return n, n
-
-
-def backtrack_off_by_one(values, end, iterations):
-    return backtrack(values, end, iterations)[1:]       # forgets the start
-
-
-def backtrack_not_reversed(values, end, iterations):
-    return backtrack(values, end, iterations)[::-1]
 
 
 def backtrack_wraps(values, end, iterations):
@@ -101,43 +81,6 @@ def backtrack_crashes(values, end, iterations):
     if values[r + 1, c] == iterations - 1:   # IndexError on the last row
         path.append((r + 1, c))
     return path
-
-
-def fill_stops_early(world):
-    """Stops at the first -3 found instead of finishing the iteration."""
-    values = world.copy()
-    variable = 0
-    while True:
-        wanted = -2 if variable == 0 else variable
-        located = [tuple(c) for c in np.argwhere(values == wanted)]
-        if not located:
-            return values
-        for cell in located:
-            for n in neighbours(cell, values.shape):
-                if values[n] == -3:
-                    return values
-                if values[n] == 0:
-                    values[n] = variable + 1
-        variable += 1
-
-
-def fill_diagonal(world):
-    values = world.copy()
-    variable = 0
-    reached = False
-    while not reached:
-        wanted = -2 if variable == 0 else variable
-        located = [tuple(c) for c in np.argwhere(values == wanted)]
-        if not located:
-            break
-        for cell in located:
-            for n in neighbours(cell, values.shape, 2):
-                if values[n] == 0:
-                    values[n] = variable + 1
-                elif values[n] == -3:
-                    reached = True
-        variable += 1
-    return values
 
 
 def footprint_of_last(world):
@@ -173,38 +116,6 @@ def is_markable_crashes(world, footprint, cell):
     return True
 
 
-def footprint_fill_point(world):
-    """Treats the robot as a point: forgets the footprint."""
-    ref, _ = footprint_of(world)
-    w = np.where(world == -2, 0, world)
-    w[ref] = -2
-    return footprint_fill(w)
-
-
-def footprint_fill_no_contact(world):
-    """Reaches the destination only when the reference itself is on a -3 cell."""
-    ref, footprint = footprint_of(world)
-    values = world.copy()
-    values[values == -2] = 0
-    values[ref] = -2
-    variable, reached = 0, False
-    while not reached:
-        wanted = -2 if variable == 0 else variable
-        located = [tuple(c) for c in np.argwhere(values == wanted)]
-        if not located:
-            break
-        for cell in located:
-            for n in neighbours(cell, values.shape):
-                if not is_markable(world, footprint, n):
-                    continue
-                if values[n] == 0:
-                    values[n] = variable + 1
-                elif values[n] == -3:
-                    reached = True
-        variable += 1
-    return values, (variable if reached else None)
-
-
 def arrival_solution_no_wrap(theta2_deg):
     return 1 if 0 <= theta2_deg <= 180 else 2
 
@@ -224,20 +135,6 @@ def derive_T2_no_b():
 def derive_T2_own_symbols():
     t1, t2, a, b = sp.symbols("theta1 theta2 a b")      # no assumptions: still accepted
     return S.rot_z(t1) * S.trans(a, 0, b) * S.rot_z(t2)
-
-
-def ik_branch_wrong_sign(robot, x, y, z, solution):
-    return ik_branch(robot, x, y, z, 2 if solution == 1 else 1)
-
-
-def ik_branch_no_limits(robot, x, y, z, solution):
-    t1, t2, d, r = ik_branch(robot, x, y, z, solution)
-    return t1, t2, d, (IKReason.OUT_OF_REACH if r == IKReason.OUT_OF_REACH else IKReason.OK)
-
-
-def ik_branch_d_sign(robot, x, y, z, solution):
-    t1, t2, d, r = ik_branch(robot, x, y, z, solution)
-    return t1, t2, -d, r
 
 
 def cell_to_point_transpose(grid, f, c, h):
@@ -277,8 +174,8 @@ def fewest_switches_greedy(dist, cross, start, goal):
     k = 0 if dist[0][goal] == L else 1
     cur, v = tuple(goal), L
     path = [cur + (k + 1,)]
-    s = (start[1], start[2], start[3])
-    while not (v == 0 and k == start[0] - 1 and cur == s):
+    s = tuple(start[:3])                                 # start = (f, c, h, T)
+    while not (v == 0 and k == start[3] - 1 and cur == s):
         moved = False
         for mv in ((1, 0, 0), (-1, 0, 0), (0, 1, 0), (0, -1, 0), (0, 0, 1), (0, 0, -1)):
             p = (cur[0] - mv[0], cur[1] - mv[1], cur[2] - mv[2])
@@ -293,43 +190,149 @@ def fewest_switches_greedy(dist, cross, start, goal):
     return path[::-1]
 
 
-def fewest_switches_no_switch(dist, cross, start, goal):
-    path = fewest_switches_path(dist, cross, start, goal)
-    return [(f, c, h, start[0]) for f, c, h, _ in path]
-
-
 def stub(*args):
     raise NotImplementedError()
 
 
+# =============================================================== wrong solutions built on the right ones
+def _wrong_from_notebooks(nb: dict) -> dict:
+    """The wrong solutions that call (or reuse the code of) the notebooks' right ones."""
+    neighbours, iteration_counts, backtrack = nb["neighbours"], nb["iteration_counts"], nb["backtrack"]
+    footprint_of, is_markable, footprint_fill = nb["footprint_of"], nb["is_markable"], nb["footprint_fill"]
+    ik_branch, fewest_switches_path = nb["ik_branch"], nb["fewest_switches_path"]
+
+    def neighbours_four_always(cell, shape, connectivity=1):
+        return neighbours(cell, shape, 1)
+
+    def iteration_counts_swapped(world):
+        n4, n8 = iteration_counts(world)
+        return n8, n4
+
+    def backtrack_off_by_one(values, end, iterations):
+        return backtrack(values, end, iterations)[1:]       # forgets the start
+
+    def backtrack_not_reversed(values, end, iterations):
+        return backtrack(values, end, iterations)[::-1]
+
+    def fill_stops_early(world):
+        """Stops at the first -3 found instead of finishing the iteration."""
+        values = world.copy()
+        variable = 0
+        while True:
+            wanted = -2 if variable == 0 else variable
+            located = [tuple(c) for c in np.argwhere(values == wanted)]
+            if not located:
+                return values
+            for cell in located:
+                for n in neighbours(cell, values.shape):
+                    if values[n] == -3:
+                        return values
+                    if values[n] == 0:
+                        values[n] = variable + 1
+            variable += 1
+
+    def fill_diagonal(world):
+        values = world.copy()
+        variable = 0
+        reached = False
+        while not reached:
+            wanted = -2 if variable == 0 else variable
+            located = [tuple(c) for c in np.argwhere(values == wanted)]
+            if not located:
+                break
+            for cell in located:
+                for n in neighbours(cell, values.shape, 2):
+                    if values[n] == 0:
+                        values[n] = variable + 1
+                    elif values[n] == -3:
+                        reached = True
+            variable += 1
+        return values
+
+    def footprint_fill_point(world):
+        """Treats the robot as a point: forgets the footprint."""
+        ref, _ = footprint_of(world)
+        w = np.where(world == -2, 0, world)
+        w[ref] = -2
+        return footprint_fill(w)
+
+    def footprint_fill_no_contact(world):
+        """Reaches the destination only when the reference itself is on a -3 cell.
+
+        The notebook's own footprint_fill, run with a footprint_of that gives the
+        reference alone (so its contact test looks at the reference only) and an
+        is_markable that still tests the whole robot."""
+        ref, footprint = footprint_of(world)
+        names = dict(footprint_fill.__globals__,
+                     footprint_of=lambda w: (ref, [(0, 0)]),
+                     is_markable=lambda w, _reference_only, cell: is_markable(w, footprint, cell))
+        return types.FunctionType(footprint_fill.__code__, names)(world)
+
+    def ik_branch_wrong_sign(robot, x, y, z, solution):
+        return ik_branch(robot, x, y, z, 2 if solution == 1 else 1)
+
+    def ik_branch_no_limits(robot, x, y, z, solution):
+        t1, t2, d, r = ik_branch(robot, x, y, z, solution)
+        return t1, t2, d, (IKReason.OUT_OF_REACH if r == IKReason.OUT_OF_REACH else IKReason.OK)
+
+    def ik_branch_d_sign(robot, x, y, z, solution):
+        t1, t2, d, r = ik_branch(robot, x, y, z, solution)
+        return t1, t2, -d, r
+
+    def fewest_switches_no_switch(dist, cross, start, goal):
+        path = fewest_switches_path(dist, cross, start, goal)
+        return [(f, c, h, start[3]) for f, c, h, _ in path]      # start = (f, c, h, T)
+
+    return {fn.__name__: fn for fn in (
+        neighbours_four_always, iteration_counts_swapped, backtrack_off_by_one, backtrack_not_reversed,
+        fill_stops_early, fill_diagonal, footprint_fill_point, footprint_fill_no_contact,
+        ik_branch_wrong_sign, ik_branch_no_limits, ik_branch_d_sign, fewest_switches_no_switch)}
+
+
+_INDEPENDENT = (neighbours_no_edges, iteration_counts_same, backtrack_wraps, footprint_of_last,
+                footprint_of_absolute, is_markable_no_edge, is_markable_reference_only,
+                arrival_solution_no_wrap, arrival_solution_sign, derive_T2_wrong_order, derive_T2_no_b,
+                cell_to_point_transpose, cell_to_point_no_dz, point_to_cell_floor, point_to_cell_inverse,
+                in_band_zero_only, in_band_no_abs, fewest_switches_greedy)
+
+
+@pytest.fixture(scope="module")
+def wrong(nb) -> dict:
+    """Every wrong solution of the table, by name."""
+    return {**{fn.__name__: fn for fn in _INDEPENDENT}, **_wrong_from_notebooks(nb)}
+
+
 # =============================================================== the table
+#: checker (a public name of scara_lib.exercises): (the notebook function it checks, wrong solutions)
 CHECKERS = {
-    "check_neighbours": (ex.check_neighbours, neighbours, [neighbours_no_edges, neighbours_four_always]),
-    "check_iteration_counts": (ex.check_iteration_counts, iteration_counts,
-                               [iteration_counts_swapped, iteration_counts_same]),
-    "check_backtrack": (ex.check_backtrack, backtrack,
-                        [backtrack_off_by_one, backtrack_not_reversed, backtrack_wraps]),
-    "check_fill": (ex.check_fill, fill, [fill_stops_early, fill_diagonal]),
-    "check_footprint": (ex.check_footprint, footprint_of, [footprint_of_last, footprint_of_absolute]),
-    "check_markable": (ex.check_markable, is_markable, [is_markable_no_edge, is_markable_reference_only]),
-    "check_footprint_fill": (ex.check_footprint_fill, footprint_fill,
-                             [footprint_fill_point, footprint_fill_no_contact]),
-    "check_arrival_solution": (ex.check_arrival_solution, arrival_solution,
-                               [arrival_solution_no_wrap, arrival_solution_sign]),
-    "check_T2": (ex.check_T2, derive_T2, [derive_T2_wrong_order, derive_T2_no_b]),
-    "check_ik_branch": (ex.check_ik_branch, ik_branch, [ik_branch_wrong_sign, ik_branch_no_limits,
-                                                       ik_branch_d_sign]),
-    "check_cell_to_point": (ex.check_cell_to_point, cell_to_point, [cell_to_point_transpose, cell_to_point_no_dz]),
-    "check_point_to_cell": (ex.check_point_to_cell, point_to_cell, [point_to_cell_floor, point_to_cell_inverse]),
-    "check_crossover_band": (ex.check_crossover_band, in_crossover_band, [in_band_zero_only, in_band_no_abs]),
-    "check_fewest_switches": (ex.check_fewest_switches, fewest_switches_path,
-                              [fewest_switches_greedy, fewest_switches_no_switch]),
+    "check_neighbours": ("neighbours", ["neighbours_no_edges", "neighbours_four_always"]),
+    "check_iteration_counts": ("iteration_counts", ["iteration_counts_swapped", "iteration_counts_same"]),
+    "check_backtrack": ("backtrack", ["backtrack_off_by_one", "backtrack_not_reversed", "backtrack_wraps"]),
+    "check_fill": ("fill", ["fill_stops_early", "fill_diagonal"]),
+    "check_footprint": ("footprint_of", ["footprint_of_last", "footprint_of_absolute"]),
+    "check_markable": ("is_markable", ["is_markable_no_edge", "is_markable_reference_only"]),
+    "check_footprint_fill": ("footprint_fill", ["footprint_fill_point", "footprint_fill_no_contact"]),
+    "check_arrival_solution": ("arrival_solution", ["arrival_solution_no_wrap", "arrival_solution_sign"]),
+    "check_T2": ("derive_T2", ["derive_T2_wrong_order", "derive_T2_no_b"]),
+    "check_ik_branch": ("ik_branch", ["ik_branch_wrong_sign", "ik_branch_no_limits", "ik_branch_d_sign"]),
+    "check_cell_to_point": ("cell_to_point", ["cell_to_point_transpose", "cell_to_point_no_dz"]),
+    "check_point_to_cell": ("point_to_cell", ["point_to_cell_floor", "point_to_cell_inverse"]),
+    "check_crossover_band": ("in_crossover_band", ["in_band_zero_only", "in_band_no_abs"]),
+    "check_fewest_switches": ("fewest_switches_path", ["fewest_switches_greedy", "fewest_switches_no_switch"]),
 }
 
 
+def test_the_table_names_every_checker_and_wrong_solution(nb, wrong):
+    checkers = {n for n in ex.__all__ if n.startswith("check_")}
+    assert set(CHECKERS) | {"check_elbow_goal"} == checkers
+    for name, (right, wrongs) in CHECKERS.items():
+        assert callable(nb[right]) and all(w in wrong for w in wrongs), name
+    assert sorted(wrong) == sorted(w for _, ws in CHECKERS.values() for w in ws)
+
+
 @pytest.mark.parametrize("name", sorted(CHECKERS))
-def test_right_solution_passes(name, capsys):
-    checker, right, _ = CHECKERS[name]
+def test_right_solution_passes(name, nb, capsys):
+    checker, right = getattr(ex, name), nb[CHECKERS[name][0]]
     report = checker(right)
     out = capsys.readouterr().out
     assert report.ok, out
@@ -338,11 +341,10 @@ def test_right_solution_passes(name, capsys):
     assert report.first_failure is None
 
 
-@pytest.mark.parametrize("name,wrong", [(n, w) for n in sorted(CHECKERS) for w in CHECKERS[n][2]],
-                         ids=lambda v: v if isinstance(v, str) else v.__name__)
-def test_wrong_solution_fails_with_named_case(name, wrong, capsys):
-    checker = CHECKERS[name][0]
-    report = checker(wrong, draw=False)
+@pytest.mark.parametrize("name,wrong_name", [(n, w) for n in sorted(CHECKERS) for w in CHECKERS[n][1]])
+def test_wrong_solution_fails_with_named_case(name, wrong_name, wrong, capsys):
+    checker = getattr(ex, name)
+    report = checker(wrong[wrong_name], draw=False)
     out = capsys.readouterr().out
     assert not report.ok and report.status == "failed"
     assert report.n_passed < report.n_cases
@@ -354,17 +356,17 @@ def test_wrong_solution_fails_with_named_case(name, wrong, capsys):
 
 @pytest.mark.parametrize("name", sorted(CHECKERS))
 def test_stub_is_not_implemented(name, capsys):
-    checker = CHECKERS[name][0]
+    checker = getattr(ex, name)
     report = checker(stub)
     out = capsys.readouterr().out
     assert report.status == "not implemented" and not report.ok and report.n_passed == 0
     assert "is not implemented yet" in out and "raise NotImplementedError()" in out
 
 
-def test_reports_are_deterministic(capsys):
+def test_reports_are_deterministic(wrong, capsys):
     for name in ("check_backtrack", "check_fewest_switches", "check_ik_branch"):
-        checker, _, wrong = CHECKERS[name]
-        a, b = checker(wrong[0], draw=False), checker(wrong[0], draw=False)
+        checker, first_wrong = getattr(ex, name), wrong[CHECKERS[name][1][0]]
+        a, b = checker(first_wrong, draw=False), checker(first_wrong, draw=False)
         assert a.text == b.text
     capsys.readouterr()
 
@@ -389,19 +391,19 @@ def test_own_sympy_symbols_are_accepted(capsys):
     assert ex.check_T2(derive_T2_own_symbols).ok
 
 
-def test_specific_messages(capsys):
-    ex.check_backtrack(backtrack_off_by_one, draw=False)
+def test_specific_messages(wrong, capsys):
+    ex.check_backtrack(wrong["backtrack_off_by_one"], draw=False)
     assert "not at the start cell" in capsys.readouterr().out
     ex.check_backtrack(backtrack_wraps, draw=False)
     assert "outside the matrix" in capsys.readouterr().out
     ex.check_markable(is_markable_no_edge, draw=False)
     out = capsys.readouterr().out
     assert "your function says True, expected False" in out
-    ex.check_ik_branch(ik_branch_wrong_sign, draw=False)
+    ex.check_ik_branch(wrong["ik_branch_wrong_sign"], draw=False)
     assert "theta2 = " in capsys.readouterr().out
     ex.check_fewest_switches(fewest_switches_greedy, draw=False)
     assert "the fewest possible is" in capsys.readouterr().out
-    ex.check_iteration_counts(iteration_counts_swapped, draw=False)
+    ex.check_iteration_counts(wrong["iteration_counts_swapped"], draw=False)
     assert "swapped" in capsys.readouterr().out
     ex.check_cell_to_point(cell_to_point_transpose, draw=False)
     assert "off by" in capsys.readouterr().out
@@ -415,8 +417,16 @@ def test_wrong_answer_type_is_reported(capsys):
     assert "should return True or False" in capsys.readouterr().out
 
 
-def test_check_elbow_goal(capsys):
-    report = ex.check_elbow_goal(NB["goal"])                  # the notebook's answer
+def test_elbows_are_accepted_as_well_as_ints(nb, capsys):
+    arrival, path = nb["arrival_solution"], nb["fewest_switches_path"]
+    assert ex.check_arrival_solution(lambda theta2_deg: Elbow(arrival(theta2_deg))).ok
+    assert ex.check_fewest_switches(lambda dist, cross, start, goal: [
+        (f, c, h, Elbow(t)) for f, c, h, t in path(dist, cross, start, goal)]).ok
+    capsys.readouterr()
+
+
+def test_check_elbow_goal(nb, capsys):
+    report = ex.check_elbow_goal(nb["goal"])                  # the notebook's answer
     out = capsys.readouterr().out
     assert report.ok and "1 elbow switch" in out
     report = ex.check_elbow_goal((0.30, 0.32, 0.20))          # the scene's own goal: no switch
@@ -433,17 +443,28 @@ def test_check_elbow_goal(capsys):
     assert report.status == "not implemented" and "not set yet" in capsys.readouterr().out
 
 
-def test_examples_are_small_and_valid():
+def test_examples_are_small_and_valid(nb):
     w = ex.example_world()
     assert w.shape == (6, 7) and (w == -2).sum() == 1 and (w == -3).sum() == 1
     dist, cross, start, goal = ex.example_switch_problem()
-    assert dist.shape == (2, 1, 9, 1) and start == (1, 0, 0, 0) and goal == (0, 8, 0)
-    path = fewest_switches_path(dist, cross, start, goal)
+    assert dist.shape == (2, 1, 9, 1) and start == (0, 0, 0, 1) and goal == (0, 8, 0)   # start (f, c, h, T)
+    assert start[3] is Elbow.ONE
+    path = nb["fewest_switches_path"](dist, cross, start, goal)
     assert sum(a[3] != b[3] for a, b in zip(path, path[1:])) == 1
 
 
-def test_report_object_shows_nothing_extra_in_ipython(capsys):
-    report = ex.check_neighbours(neighbours)
+def test_report_object_shows_nothing_extra_in_ipython(nb, capsys):
+    """The report was printed by the check; displaying it again adds no output."""
+    from IPython.core.interactiveshell import InteractiveShell
+    from IPython.display import display
+    from IPython.utils.capture import capture_output
+    report = ex.check_neighbours(nb["neighbours"])
     capsys.readouterr()
-    assert report._ipython_display_() is None
+    InteractiveShell.instance()
+    with capture_output() as cap:
+        display(report)
+    assert cap.outputs == [] and cap.stdout == ""
+    with capture_output() as cap:
+        display(object())                        # the same call does show an ordinary object
+    assert len(cap.outputs) == 1
     assert str(report) == report.text

@@ -2,16 +2,8 @@
 import numpy as np
 import pytest
 
-from scara_lib import Box, load_robot
+from scara_lib import Box
 from scara_lib.grid import WorkspaceGrid, robot_extent
-
-ROBOTS = ["cobra600", "paper_scara"]
-
-
-@pytest.fixture(params=ROBOTS)
-def robot(request):
-    return load_robot(request.param)
-
 
 @pytest.mark.parametrize("cell", [0.05, 0.02, 0.01])
 def test_both_ends_of_the_stroke_are_layer_centres(robot, cell):
@@ -23,8 +15,8 @@ def test_both_ends_of_the_stroke_are_layer_centres(robot, cell):
     assert g.dz == pytest.approx(cell, rel=0.5)
 
 
-def test_e_frame_axes_and_paper_one_based_relations():
-    r = load_robot("cobra600")
+def test_e_frame_axes_and_paper_one_based_relations(cobra):
+    r = cobra
     g = WorkspaceGrid.for_robot(r, 0.02)
     # eq. 10: x_e runs along -y0, y_e along +x0; "e" sits at the corner (-c1, c2)
     np.testing.assert_allclose(g.to_point(0, 0, 0)[:2], [-g.c1, g.c2], atol=1e-12)
@@ -76,8 +68,8 @@ def test_grid_holds_every_cell_the_links_can_occupy(robot):
         assert g.contains_index(*idx[above_floor].T).all(), name
 
 
-def test_offsets_too_small_and_memory_limit_raise_before_allocating():
-    r = load_robot("cobra600")
+def test_offsets_too_small_and_memory_limit_raise_before_allocating(cobra):
+    r = cobra
     with pytest.raises(ValueError, match="smaller than the robot's reach"):
         WorkspaceGrid.for_robot(r, 0.02, c1=0.3)
     with pytest.raises(ValueError, match=r"needs about \d+ MiB, over the limit"):
@@ -88,8 +80,8 @@ def test_offsets_too_small_and_memory_limit_raise_before_allocating():
     assert R == pytest.approx(0.325 + 0.275 + 0.05)
 
 
-def test_voxelize_marks_cells_overlapping_a_box():
-    r = load_robot("cobra600")
+def test_voxelize_marks_cells_overlapping_a_box(cobra):
+    r = cobra
     g = WorkspaceGrid.for_robot(r, 0.02)
     box = Box((0.30, -0.05, 0.0), (0.40, 0.05, 0.20))
     occ = g.voxelize([box])

@@ -3,17 +3,9 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from scara_lib import IKReason, load_robot, solution_of
+from scara_lib import IKReason, solution_of
 from scara_lib import symbolic as S
 from scara_lib.kinematics import numeric
-
-ROBOTS = ["cobra600", "paper_scara"]
-
-
-@pytest.fixture(params=ROBOTS)
-def robot(request):
-    return load_robot(request.param)
-
 
 def random_q(robot, n, seed):
     rng = np.random.default_rng(seed)
@@ -73,8 +65,8 @@ def test_fk_matches_hand_derived_closed_form(robot):
     np.testing.assert_allclose(p[:, 2], robot.b - robot.e - d, atol=1e-12)
 
 
-def test_cobra600_reference_values():
-    r = load_robot("cobra600")
+def test_cobra600_reference_values(cobra):
+    r = cobra
     np.testing.assert_allclose(r.fk(0, 0, 0), [0.600, 0.0, 0.387], atol=1e-12)
     np.testing.assert_allclose(r.fk(np.pi / 2, -np.pi / 2, 0.21), [0.275, 0.325, 0.177], atol=1e-12)
 
@@ -122,8 +114,8 @@ def test_ik_flags_out_of_reach(robot):
     assert np.isnan(q[:, :2, :2]).all()
 
 
-def test_ik_flags_each_joint_limit():
-    r = load_robot("cobra600")   # θ1 ±105°, θ2 ±157.5°, d in [0, 0.21]
+def test_ik_flags_each_joint_limit(cobra):
+    r = cobra                    # θ1 ±105°, θ2 ±157.5°, d in [0, 0.21]
     z_ok = r.b - r.e - 0.1
     # θ1 limit: a point straight behind the robot (θ1 ≈ 180° for both elbows)
     q, valid, reason = r.ik(-0.5, 0.0, z_ok)
@@ -152,16 +144,35 @@ def test_branch_classification(deg, expected):
     assert solution_of(np.radians(deg)) == expected
 
 
-def test_ik_at_theta2_zero_and_pi_gives_one_solution_twice():
-    r = load_robot("paper_scara")
-    for t2, expect in ((0.0, 0.0), (np.radians(170.0), np.radians(170.0))):
-        p = r.fk(0.2, t2, 0.1)
-        q, valid, _ = r.ik(*p)
-        assert valid.all()
-    p = r.fk(0.2, 0.0, 0.1)
-    q, _, _ = r.ik(*p)
+def test_ik_at_theta2_zero_gives_one_solution_twice(robot):
+    # arm stretched out: the end effector at a + c from the z0 axis, both solutions coincide
+    p = robot.fk(0.2, 0.0, 0.1)
+    assert np.hypot(p[0], p[1]) == pytest.approx(robot.a + robot.c, abs=1e-12)
+    q, valid, reason = robot.ik(*p)
     np.testing.assert_allclose(q[0], q[1], atol=1e-6)
-    assert solution_of(q[0, 1]) == solution_of(q[1, 1]) == 1
+    np.testing.assert_allclose(q[0], [0.2, 0.0, 0.1], atol=1e-6)
+    assert valid.tolist() == [True, True] and reason.tolist() == [IKReason.OK] * 2
+    assert solution_of(q[:, 1]).tolist() == [1, 1]
+
+
+def test_ik_at_theta2_pi_gives_one_solution_twice_beyond_the_theta2_limit(robot):
+    # arm folded back (θ2 = π): the end effector at |a - c| from the z0 axis; both IK
+    # solutions coincide at θ2 = π, solution 1 (θ2 in [0°, 180°]).  Both robots stop
+    # θ2 short of π (paper_scara ±170°, cobra600 ±157.5°): the point is in reach but
+    # neither solution is valid, and the reason is the θ2 limit.
+    assert robot.theta2_limits[1] < np.pi
+    expect = np.array([0.2, np.pi, 0.1])
+    p = robot.fk(*expect)
+    assert np.hypot(p[0], p[1]) == pytest.approx(abs(robot.a - robot.c), abs=1e-12)
+    q, valid, reason = robot.ik(*p)
+    np.testing.assert_allclose(q[0], expect, atol=1e-6)
+    np.testing.assert_allclose(q[1], expect, atol=1e-6)
+    assert valid.tolist() == [False, False]
+    assert reason.tolist() == [IKReason.THETA2_LIMIT] * 2
+    assert solution_of(q[:, 1]).tolist() == [1, 1]
+    # the contrast: folded up to the limit itself, solution 1 is still valid
+    _, valid, _ = robot.ik(*robot.fk(0.2, robot.theta2_limits[1], 0.1))
+    assert valid[0]
 
 
 # ---------------------------------------------------------------- T0 and its inverse, numerically

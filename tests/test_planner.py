@@ -7,8 +7,10 @@ import numpy as np
 import pytest
 
 from scara_lib import Box, Scene, joint_trajectory, load_robot, load_scene, plan
-from scara_lib.planner import MOVES, collision_masks, column_ik, discretize
-from scara_lib.reference_planner import literal_plan
+from scara_lib.collision import collision_masks, column_ik
+from scara_lib.grid import discretize
+from scara_lib.planner import MOVES
+from scara_lib.reference_planner import DIRECTIONS, cell_is_free, in_crossover_band, literal_plan
 
 
 # ---------------------------------------------------------------- random small scenes
@@ -31,10 +33,10 @@ def random_scene(robot_name, seed, cell):
         scene = Scene(robot=robot_name, obstacles=tuple(boxes), cell_size=cell, start=q, goal=robot.fk(*q))
         ws = discretize(robot, scene)
         free = collision_masks(robot, ws.grid, ws.obstacles)
-        if free[(ws.start_solution - 1,) + tuple(ws.start_cell)]:
+        if free[(ws.start_elbow.index,) + tuple(ws.start_cell)]:
             break
     else:
-        pytest.skip("no free start found")
+        raise AssertionError(f"seed {seed}: no free start found; pick another pinned seed")
     k, f, c, h = np.nonzero(free)
     i = rng.integers(0, f.size)
     goal = ws.grid.to_point(f[i], c[i], h[i])
@@ -45,7 +47,10 @@ def random_scene(robot_name, seed, cell):
 def oracle(free, cross, start_k, start_cell, goal_cell):
     """Dijkstra on (moves, switches) over the two-matrix graph, written from the
     problem statement: face moves inside a matrix, a switch at a cell in the
-    crossover band where both are free (not at the start itself)."""
+    crossover band where both are free (not at the start itself).
+
+    ``free`` (2, F, C, H) and ``cross`` (F, C, H) come from the literal model
+    (:func:`literal_masks`), never from the planner under test."""
     K, F, C, H = free.shape
     s = (start_k,) + tuple(int(v) for v in start_cell)
     best = {s: (0, 0)}
@@ -58,11 +63,11 @@ def oracle(free, cross, start_k, start_cell, goal_cell):
         if (f, c, h) == tuple(goal_cell):
             return cost
         nxt = []
-        for df, dc, dh in MOVES:
+        for df, dc, dh in DIRECTIONS:
             n = (k, f + df, c + dc, h + dh)
             if 0 <= n[1] < F and 0 <= n[2] < C and 0 <= n[3] < H and free[n]:
                 nxt.append((n, (cost[0] + 1, cost[1])))
-        if st != s and cross[f, c] and free[0, f, c, h] and free[1, f, c, h]:
+        if st != s and cross[f, c, h] and free[0, f, c, h] and free[1, f, c, h]:
             nxt.append(((1 - k, f, c, h), (cost[0], cost[1] + 1)))
         for n, nc in nxt:
             if nc < best.get(n, (math.inf, math.inf)):
@@ -71,11 +76,34 @@ def oracle(free, cross, start_k, start_cell, goal_cell):
     return None
 
 
-def check_path(robot, scene, res):
-    """Every property a returned path must have."""
+def literal_masks(robot, ws, res, *, sample=60, seed=0):
+    """The oracle's masks for grids too large for the literal model in Python:
+    the planner's own masks, after checking them against the literal test
+    (reference_planner.cell_is_free, in_crossover_band) on ``sample`` random
+    cells and on every cell of the path.  Small grids use
+    ``literal_plan``'s own ``free`` and ``cross``.
+    """
+    F, C, H = ws.grid.shape
+    rng = np.random.default_rng(seed)
+    cells = [tuple(int(v) for v in rng.integers(0, (F, C, H))) for _ in range(sample)]
+    cells += [tuple(int(v) for v in row[:3]) for row in res.cells]
+    for cell in cells:
+        for k in (1, 2):
+            lit = cell_is_free(robot, ws.grid, ws.obstacles, cell, k)
+            assert res.free[(k - 1,) + cell] == lit[0], (cell, k)
+        both = res.free[(0,) + cell] and res.free[(1,) + cell]
+        lit_band = both and in_crossover_band(cell_is_free(robot, ws.grid, ws.obstacles, cell, 1)[1][1],
+                                              res.crossover_deg)
+        assert bool(res.cross[cell[:2]] and both) == lit_band, cell
+    return res.free, np.broadcast_to(res.cross[..., None], (F, C, H)) & res.free[0] & res.free[1]
+
+
+def check_path(robot, scene, res, masks=None):
+    """Every property a returned path must have; ``masks`` = the oracle's (free, cross)."""
     ws, grid, cells = res.workspace, res.grid, res.cells
+    masks = literal_masks(robot, ws, res) if masks is None else masks
     assert cells.shape == (res.iterations + res.switches + 1, 4)
-    assert tuple(cells[0, :3]) == tuple(ws.start_cell) and cells[0, 3] == ws.start_solution
+    assert tuple(cells[0, :3]) == tuple(ws.start_cell) and cells[0, 3] == ws.start_elbow
     assert tuple(cells[-1, :3]) == tuple(ws.goal_cell)
     steps = np.diff(cells, axis=0)
     moves = np.abs(steps[:, :3]).sum(axis=1)
@@ -100,9 +128,9 @@ def check_path(robot, scene, res):
     g = tuple(ws.goal_cell)
     assert max(res.values[0][g], res.values[1][g]) == res.iterations
     assert (res.values[:, ws.obstacles] == -1).all()
-    assert res.values[(ws.start_solution - 1,) + tuple(ws.start_cell)] == -2
+    assert res.values[(ws.start_elbow.index,) + tuple(ws.start_cell)] == -2
     # shortest in the two-matrix graph, then fewest switches
-    cost = oracle(res.free, res.cross, ws.start_solution - 1, ws.start_cell, ws.goal_cell)
+    cost = oracle(*masks, ws.start_elbow.index, ws.start_cell, ws.goal_cell)
     assert cost == (res.iterations, res.switches)
 
 
@@ -121,8 +149,9 @@ def test_fast_planner_equals_the_literal_one(robot_name, seed, cell, band):
     np.testing.assert_array_equal(res.values, lit["values"])
     assert res.reached == lit["reached"] and res.iterations == lit["iterations"]
     assert res.switches == lit["switches"]
+    masks = lit["free"], lit["cross"]           # the literal model's, not the planner's
     if res.reached:
-        check_path(robot, scene, res)
+        check_path(robot, scene, res, masks)
         np.testing.assert_array_equal(res.cells, lit["cells"])
     if band > 10:
         assert res.switches > 0
@@ -135,23 +164,19 @@ def test_paths_on_random_scenes_have_every_property(robot_name, seed):
     if res.reached:
         check_path(robot, scene, res)
     else:
-        cost = oracle(res.free, res.cross, res.workspace.start_solution - 1, res.workspace.start_cell,
-                      res.workspace.goal_cell)
+        masks = literal_masks(robot, res.workspace, res)
+        cost = oracle(*masks, res.workspace.start_elbow.index, res.workspace.start_cell, res.workspace.goal_cell)
         assert cost is None and res.reason
 
 
-def test_some_random_paths_change_elbow():
-    """The property tests above must meet elbow changes, or they prove little."""
-    switched = 0
-    for seed in range(30):
-        robot, scene = random_scene("paper_scara", 500 + seed, cell=0.05)
-        res = plan(robot, scene, crossover_deg=15.0)
-        if res.reached and res.switches:
-            check_path(robot, scene, res)
-            switched += 1
-        if switched >= 2:
-            break
-    assert switched >= 2
+@pytest.mark.parametrize("seed", [507, 512])
+def test_random_paths_that_change_elbow(seed):
+    """The property tests must meet elbow changes, or they prove little (seeds pinned:
+    these scenes need a switch with a 15° band)."""
+    robot, scene = random_scene("paper_scara", seed, cell=0.05)
+    res = plan(robot, scene, crossover_deg=15.0)
+    assert res.reached and res.switches > 0
+    check_path(robot, scene, res)
 
 
 def test_fig08_scene_reference_values():
@@ -227,9 +252,9 @@ def test_goal_cut_off_by_a_shell(open_scene):
              Box((0.30, 0.20, 0.0), (0.32, 0.40, 0.30)), Box((0.48, 0.20, 0.0), (0.50, 0.40, 0.30)),
              Box((0.30, 0.20, 0.28), (0.50, 0.40, 0.30))]
     res = plan(robot, dataclasses.replace(open_scene, obstacles=walls), goal=g)
+    # the quill rises through the lid whatever the elbow: links 1-2 pass above the walls
     assert not res.reached
-    assert res.reason in ("the goal is cut off: no collision-free path leads to it",
-                          "no solution is free at the goal: the links collide with an obstacle there")
+    assert res.reason == "no solution is free at the goal: the links collide with an obstacle there"
 
 
 # ---------------------------------------------------------------- bad input raises clearly
@@ -260,13 +285,9 @@ def test_plan_does_not_mutate_the_scene(open_scene):
 
 
 def test_joint_trajectory_marks_the_switch():
-    for seed in range(40):
-        robot, scene = random_scene("paper_scara", 900 + seed, cell=0.05)
-        res = plan(robot, scene, crossover_deg=15.0)
-        if res.reached and res.switches:
-            break
-    else:
-        pytest.fail("no scene with an elbow switch found")
+    robot, scene = random_scene("paper_scara", 903, cell=0.05)        # pinned: a path with a switch
+    res = plan(robot, scene, crossover_deg=15.0)
+    assert res.reached and res.switches > 0
     t, q, sw = joint_trajectory(res, step_time=0.5, switch_time=2.0)
     assert t.shape == (len(res.cells),) and q.shape == (len(res.cells), 3)
     assert np.all(np.diff(t) > 0)
@@ -275,3 +296,23 @@ def test_joint_trajectory_marks_the_switch():
         assert res.cells[i, 3] != res.cells[i - 1, 3]
         assert t[i] - t[i - 1] == pytest.approx(2.0)
         assert np.sign(q[i, 1]) != np.sign(q[i - 1, 1]) or abs(q[i, 1]) < 1e-9 or abs(q[i - 1, 1]) < 1e-9
+
+
+# ---------------------------------------------------------------- the crossover band, directly
+@pytest.mark.parametrize("deg, inside", [(0.0, True), (9.99, True), (10.0, True), (10.01, False), (-10.0, True),
+                                         (-10.01, False), (90.0, False), (-90.0, False), (169.99, False),
+                                         (170.0, True), (180.0, True), (-180.0, True), (-170.0, True),
+                                         (-169.99, False), (45.0, False)])
+def test_crossover_mask_band_edges(deg, inside):
+    from scara_lib.planner import crossover_mask
+    t = math.radians(deg)
+    assert bool(crossover_mask(np.array(t), 10.0)) is inside
+    assert in_crossover_band(t, 10.0) is inside          # the literal test agrees
+
+
+def test_crossover_mask_broadcasts_and_widths():
+    from scara_lib.planner import crossover_mask
+    t = np.radians([[0.0, 20.0], [-160.0, 100.0]])
+    np.testing.assert_array_equal(crossover_mask(t, 25.0), [[True, True], [True, False]])
+    np.testing.assert_array_equal(crossover_mask(t, 0.0), [[True, False], [False, False]])
+    assert crossover_mask(np.radians(np.linspace(-180, 180, 361)), 90.0).all()

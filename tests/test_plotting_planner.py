@@ -13,27 +13,13 @@ from matplotlib.animation import FuncAnimation  # noqa: E402
 from matplotlib.artist import Artist  # noqa: E402
 
 from scara_lib import load_robot, load_scene, plan  # noqa: E402
-from scara_lib.occupancy import link_occupancy  # noqa: E402
+from scara_lib.collision import link_occupancy  # noqa: E402
 from scara_lib.plotting import (PALETTES, animate_path, draw_joint_trajectory,  # noqa: E402
                                 draw_matrices_fig12, draw_occupied_cells, draw_path_3d, draw_path_top)
 from scara_lib.reference_planner import cell_is_free  # noqa: E402
 from scara_lib.widgets import cell_widget, planner_text, planner_widget  # noqa: E402
 
 LINE = ("iterations = {n}, path length = {len:.3f} m, elbow switches = {s}, planning time = ")
-
-
-@pytest.fixture(scope="module")
-def fig15():
-    scene = load_scene("fig15_elbow_change")
-    robot = load_robot(scene.robot)
-    return robot, scene, plan(robot, scene)
-
-
-@pytest.fixture(scope="module")
-def fig08():
-    scene = load_scene("fig08_environment")
-    robot = load_robot(scene.robot)
-    return robot, scene, plan(robot, scene)
 
 
 @pytest.fixture(autouse=True)
@@ -64,7 +50,8 @@ def test_occupied_cells_accepts_ax(fig08):
     robot, scene, res = fig08
     fig = plt.figure()
     ax = fig.add_subplot(projection="3d")
-    arts = draw_occupied_cells(robot, res.grid, res.workspace.obstacles, tuple(res.workspace.goal_cell), 1, ax=ax)
+    occ = link_occupancy(robot, res.grid, res.workspace.obstacles, tuple(res.workspace.goal_cell), 1)
+    arts = draw_occupied_cells(robot, res.grid, res.workspace.obstacles, occ, ax=ax)
     assert _artists(arts) and all(a.axes is ax or a.figure is fig for a in arts)
 
 
@@ -130,9 +117,8 @@ def test_occupancy_at_goal_of_fig15(fig15):
 
 
 # ---------------------------------------------------------------- widgets
-def test_planner_widget_line_matches_plan():
-    scene = load_scene("fig08_environment")
-    robot = load_robot(scene.robot)
+def test_planner_widget_line_matches_plan(fig08):
+    robot, scene, _ = fig08
     w = planner_widget(robot, scene)
     w.sliders["goal_x"].value = 0.05            # triggers a replan
     res = plan(robot, w.scene())
@@ -147,9 +133,8 @@ def test_planner_widget_line_matches_plan():
     assert w.last_text.startswith(LINE.format(n=res.iterations, len=res.path_length, s=res.switches))
 
 
-def test_planner_widget_error_instead_of_raise():
-    scene = load_scene("fig08_environment")
-    robot = load_robot(scene.robot)
+def test_planner_widget_error_instead_of_raise(fig08):
+    robot, scene, _ = fig08
     w = planner_widget(robot, scene)
     w.sliders["goal_x"].value = w.sliders["goal_x"].max       # outside the grid
     assert w.last_text.startswith("error: goal: point") and w.last_result is None
@@ -164,9 +149,9 @@ def test_planner_widget_not_reached():
     assert planner_text(w.last_result) == w.last_text
 
 
-def test_cell_widget():
-    scene = load_scene("fig15_elbow_change")
-    w = cell_widget(load_robot(scene.robot), scene)
+def test_cell_widget(fig15):
+    robot, scene, _ = fig15
+    w = cell_widget(robot, scene)
     lines = w.last_text.splitlines()
     assert len(lines) == 3 and lines[1].startswith("solution 1") and lines[2].endswith("free")
     w.sliders["h"].value = 0

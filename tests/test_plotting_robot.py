@@ -12,7 +12,7 @@ import pytest  # noqa: E402
 from matplotlib.artist import Artist  # noqa: E402
 from matplotlib.legend import Legend  # noqa: E402
 
-from scara_lib import IKReason, load_robot, load_scene  # noqa: E402
+from scara_lib import IKReason  # noqa: E402
 from scara_lib import plotting  # noqa: E402
 from scara_lib.plotting import (draw_boxes_3d, draw_boxes_top, draw_ik_solutions,  # noqa: E402
                                 draw_robot, draw_robot_top, draw_scene, draw_workspace_top)
@@ -20,13 +20,8 @@ from scara_lib.widgets import ik_widget, teach_widget  # noqa: E402
 
 
 @pytest.fixture(scope="module")
-def cobra():
-    return load_robot("cobra600")
-
-
-@pytest.fixture(scope="module")
-def scene():
-    return load_scene("fig08_environment")
+def scene(fig08_scene):
+    return fig08_scene
 
 
 @pytest.fixture(autouse=True)
@@ -138,8 +133,8 @@ def test_draw_workspace_top(cobra, scene):
     assert img[50, col] == 2
 
 
-def test_draw_workspace_top_without_scene(cobra):
-    arts = draw_workspace_top(load_robot("paper_scara"), q=(0.5, 1.0, 0.1), n=51)
+def test_draw_workspace_top_without_scene(paper_robot):
+    arts = draw_workspace_top(paper_robot, q=(0.5, 1.0, 0.1), n=51)
     assert _all_artists(arts)
 
 

@@ -143,8 +143,8 @@ def test_release_has_no_solution_text(released):
             for line in _solution_lines(cell):
                 if line not in outside:
                     assert line not in everything, f"{p.name}: solution line {line!r} in the release"
-    if any(_has_solution(c) for p in SOURCES for c in json.loads(p.read_text(encoding="utf-8"))["cells"]):
-        assert n_blocks > 0
+    # 16 solution cells in notebooks 01-05 (5, 3, 3, 2, 3), more in the notebooks after them
+    assert n_blocks >= 16
 
 
 def test_release_changes_only_the_solution_cells(released):

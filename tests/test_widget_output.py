@@ -4,7 +4,7 @@ import matplotlib.pyplot as plt
 import pytest
 
 from scara_lib import load_world
-from scara_lib.widgets import iteration_line, iteration_slider
+from scara_lib.widgets import iteration_slider
 from scara_lib.widgets._output import guarded, show_in
 
 
@@ -38,13 +38,20 @@ def test_an_error_in_a_callback_is_shown_in_the_output():
     assert plt.get_fignums() == []        # the half-drawn figure was closed
 
 
-@pytest.mark.parametrize("k", [0, 1, 7, 19])
-def test_iteration_slider_shows_the_line_of_k(k):
-    w = iteration_slider(load_world("paper_fig13"))
+@pytest.mark.parametrize("k, line", [(0, "iteration k = 0: 1 cells reached, frontier 1"),
+                                     (1, "iteration k = 1: 4 cells reached, frontier 3"),
+                                     (7, "iteration k = 7: 24 cells reached, frontier 2"),
+                                     (19, "iteration k = 19: 36 cells reached, frontier 1; destination reached")])
+def test_iteration_slider_shows_the_line_of_k(k, line, expected_iteration_line):
+    world = load_world("paper_fig13")
+    w = iteration_slider(world)
     slider, out = w.children
     assert slider.max == w.result.n_steps == 19
     slider.value = k
     stream, image = out.outputs
-    assert stream["text"] == iteration_line(w.result, k) + "\n"
+    # the expectation comes from a fill stopped after k iterations (and the paper_fig13
+    # numbers written out), not from the widget's own iteration_line
+    assert expected_iteration_line(world, k) == line
+    assert stream["text"] == line + "\n"
     assert image["output_type"] == "display_data"
     assert plt.get_fignums() == []

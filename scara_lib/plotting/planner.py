@@ -2,7 +2,7 @@
 
 Every function takes ``ax=None`` / ``axes=None`` (new axes are made when
 omitted), only *draws* what :mod:`scara_lib.planner` and
-:mod:`scara_lib.occupancy` computed, never plans, and returns the list of
+:mod:`scara_lib.collision` computed, never plans, and returns the list of
 artists it added.
 
 Functions
@@ -29,7 +29,6 @@ import matplotlib.pyplot as plt
 from matplotlib.animation import FuncAnimation
 from matplotlib.lines import Line2D
 
-from ..occupancy import link_occupancy
 from ..planner import joint_trajectory
 from .robot import (_axes2d, _axes3d, _frame0_axes_3d, _is_3d, _set_equal_3d, draw_boxes_3d, draw_boxes_top, draw_robot,
                     draw_robot_top)
@@ -164,11 +163,20 @@ def draw_matrices_fig12(workspace_or_result, *, layer=None, axes=None, values=Fa
 
 
 # ---------------------------------------------------------------- occupied cells
-def draw_occupied_cells(robot, grid, obstacles, cell, solution, *, ax=None, near=0.12, title=True):
-    """The cells the links occupy with the end effector on ``cell`` (one solution).
+def draw_occupied_cells(robot, grid, obstacles, occupancy, *, ax=None, near=0.12, title=True):
+    """The cells the links occupy for one cell and one elbow, as computed.
 
-    The occupancy comes from :func:`scara_lib.occupancy.link_occupancy` (the
-    planner's rule).  Each link's cells are small squares in its colour; the
+    Parameters
+    ----------
+    robot : Scara
+    grid : WorkspaceGrid
+    obstacles : ndarray of bool, (F, C, H)
+    occupancy : Occupancy
+        From :func:`scara_lib.collision.link_occupancy` (the planner's rule);
+        this function only draws it.
+
+    Notes
+    -----  Each link's cells are small squares in its colour; the
     ones on an obstacle or outside the matrix are red crosses; obstacle cells
     within ``near`` metres of the arm are grey; the arm itself is drawn over
     them.  Frame-0 coordinates.
@@ -178,7 +186,7 @@ def draw_occupied_cells(robot, grid, obstacles, cell, solution, *, ax=None, near
     list of artists
     """
     ax = _axes3d(ax)
-    occ = link_occupancy(robot, grid, obstacles, cell, solution)
+    occ = occupancy
     artists = []
     pts_all = [occ.point]
     for name, cells in occ.cells.items():

@@ -1,7 +1,7 @@
 """Planner and cell-occupancy widgets (notebooks 04 and 05).
 
-They only wire :func:`scara_lib.planner.plan`, :func:`scara_lib.planner.discretize`
-and :func:`scara_lib.occupancy.link_occupancy` to the drawings of
+They only wire :func:`scara_lib.planner.plan`, :func:`scara_lib.grid.discretize`
+and :func:`scara_lib.collision.link_occupancy` to the drawings of
 :mod:`scara_lib.plotting.planner`; no planning code lives here.
 
 Each widget returned is an ``ipywidgets.VBox`` with extra attributes for
@@ -17,8 +17,9 @@ import dataclasses
 import ipywidgets as W
 import matplotlib.pyplot as plt
 
-from ..occupancy import link_occupancy
-from ..planner import discretize, plan
+from ..collision import link_occupancy
+from ..grid import discretize
+from ..planner import plan
 from ..plotting.planner import draw_occupied_cells, draw_path_3d, draw_path_top
 from ._output import guarded, show_in, wire
 from .teach import _SLIDER
@@ -131,7 +132,7 @@ def cell_widget(robot, scene):
 
     The scene is discretised once (:func:`scara_lib.discretize`); the sliders
     start on the goal cell.  The Output prints one line per solution
-    (:meth:`scara_lib.occupancy.Occupancy.describe`) and shows solution 1 and
+    (:meth:`scara_lib.collision.Occupancy.describe`) and shows solution 1 and
     solution 2 side by side (:func:`scara_lib.plotting.draw_occupied_cells`).
 
     Returns
@@ -156,9 +157,9 @@ def cell_widget(robot, scene):
         text = (f"cell (f, c, h) = {cell}: point ({p[0]:+.3f}, {p[1]:+.3f}, {p[2]:+.3f}) m\n"
                 + "\n".join(o.describe() for o in occ))
         fig = plt.figure(figsize=(11.0, 4.8))
-        for k in (1, 2):
+        for k, o in enumerate(occ, start=1):
             ax = fig.add_subplot(1, 2, k, projection="3d")
-            draw_occupied_cells(robot, ws.grid, ws.obstacles, cell, k, ax=ax)
+            draw_occupied_cells(robot, ws.grid, ws.obstacles, o, ax=ax)
         fig.tight_layout()
         box.last_text, box.last_result = text, occ
         show_in(out, text, fig)

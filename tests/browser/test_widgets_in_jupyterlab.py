@@ -331,8 +331,8 @@ def test_03_teach_and_ik_widgets(page, lab_server, screenshot_dir):
 # ----------------------------------------------------------- workspace, planner
 def test_04_cell_occupancy_widget(page, lab_server, screenshot_dir):
     from scara_lib import load_robot, load_scene
-    from scara_lib.occupancy import link_occupancy
-    from scara_lib.planner import discretize
+    from scara_lib.collision import link_occupancy
+    from scara_lib.grid import discretize
 
     name = "04_workspace_discretization.ipynb"
     _prepare(page, lab_server, name)

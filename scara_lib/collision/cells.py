@@ -1,0 +1,343 @@
+"""Collisions of the robot: the one module that decides what touches what.
+
+The cell model of the paper (Steps 3 and 5)
+-------------------------------------------
+The end effector is put on the centre of a cell with one elbow (eq. 23), the
+links are placed with those joints (eqs. 15-17) and each link *occupies* the
+cells whose **centres** lie inside its capsule: within ``radius`` (plus
+``EPS2`` in squared metres) of its axis segment (eqs. 11-13).  A cell is free
+for an elbow when its IK is valid, it is not an obstacle cell and no moving
+link occupies an obstacle cell or a cell outside the matrix.  The fixed base
+is not tested here (an obstacle overlapping it is a scene error, see
+:func:`scara_lib.grid.discretize`).
+
+- :func:`capsule_cells`: the rule for one capsule;
+- :func:`collision_masks`: the rule for every cell and both elbows at once,
+  vectorised (links 1 and 2 are horizontal, so their cells depend only on the
+  column (f, c) and the elbow; the quill is vertical above the end effector,
+  so its test is a run of layers in the columns around (f, c));
+- :func:`link_occupancy`: the rule for one cell, as a report the widgets and
+  :func:`scara_lib.plotting.draw_occupied_cells` draw.
+
+The literal per-cell version of the same rule, written independently from
+the paper's text, is :func:`scara_lib.reference_planner.cell_is_free`.
+
+Examples
+--------
+>>> from scara_lib import load_robot, load_scene, discretize
+>>> from scara_lib.collision import link_occupancy
+>>> robot, scene = load_robot("cobra600"), load_scene("fig08_environment")
+>>> ws = discretize(robot, scene)
+>>> occ = link_occupancy(robot, ws.grid, ws.obstacles, tuple(ws.goal_cell), 1)
+>>> occ.free, sorted(occ.cells)
+(True, ['link1', 'link2', 'link3'])
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..grid import WorkspaceGrid
+from ..kinematics import Elbow, IKReason, Scara
+
+__all__ = ["EPS2", "ColumnIK", "column_ik", "capsule_cells", "collision_masks", "Occupancy", "link_occupancy"]
+
+#: squared-distance slack (m²) so that a cell centre exactly on a capsule's
+#: surface counts as inside
+EPS2 = 1e-12
+
+
+def capsule_cells(grid: WorkspaceGrid, p0, p1, radius: float) -> np.ndarray:
+    """The cells whose centres lie inside a capsule given in frame 0 (eqs. 14, 11-13).
+
+    Parameters
+    ----------
+    grid : WorkspaceGrid
+    p0, p1 : (3,) array_like
+        The capsule's axis end points, frame 0, metres.
+    radius : float
+        Metres.
+
+    Returns
+    -------
+    ndarray of int64, (n, 3)
+        ``(f, c, h)`` of every such cell, in lexicographic order; cells
+        outside the matrix are included (they count as collisions).
+
+    Examples
+    --------
+    >>> from scara_lib import load_robot
+    >>> grid = WorkspaceGrid.for_robot(load_robot("cobra600"), 0.02)
+    >>> p = grid.to_point(30, 30, 10)
+    >>> round(grid.dz, 6)                            # the layers are a little further apart
+    0.021
+    >>> capsule_cells(grid, p, p, 0.02).shape       # the centre and its 4 horizontal neighbours
+    (5, 3)
+    """
+    pe0, pe1 = grid.zero_to_e(p0), grid.zero_to_e(p1)
+    size = np.array([grid.relation, grid.relation, grid.dz])
+    lo = np.floor((np.minimum(pe0, pe1) - radius) / size).astype(np.int64) - 1
+    hi = np.ceil((np.maximum(pe0, pe1) + radius) / size).astype(np.int64) + 1
+    idx = np.stack(np.meshgrid(*(np.arange(l, h + 1) for l, h in zip(lo, hi)), indexing="ij"), -1).reshape(-1, 3)
+    centre = idx * size
+    axis = pe1 - pe0
+    L2 = float(axis @ axis)
+    t = np.zeros(len(idx)) if L2 == 0 else np.clip((centre - pe0) @ axis / L2, 0.0, 1.0)
+    gap = centre - pe0 - t[:, None] * axis
+    return idx[np.einsum("ij,ij->i", gap, gap) <= radius * radius + EPS2]
+
+
+@dataclass(frozen=True)
+class ColumnIK:
+    """Inverse kinematics of every column (f, c), both solutions.
+
+    ``theta1``, ``theta2``: (2, F, C) radians (NaN out of reach);
+    ``reason``: (2, F, C) :class:`IKReason` codes of the angle checks;
+    ``d``: (H,) the stroke each layer needs; ``d_ok``: (H,) bool.
+    """
+
+    theta1: np.ndarray
+    theta2: np.ndarray
+    reason: np.ndarray
+    d: np.ndarray
+    d_ok: np.ndarray
+
+    def reason_at(self, elbow, f: int, c: int, h: int) -> IKReason:
+        """The IK reason code of one elbow at one cell."""
+        k = Elbow.coerce(elbow).index
+        r = IKReason(int(self.reason[k, f, c]))
+        if r == IKReason.OK and not self.d_ok[h]:
+            return IKReason.D_LIMIT
+        return r
+
+
+def column_ik(robot: Scara, grid: WorkspaceGrid) -> ColumnIK:
+    """IK (eq. 23) for every column and layer, exploiting that θ1, θ2 depend on
+    (x, y) only and d on z only."""
+    F, C, H = grid.shape
+    f, c = np.meshgrid(np.arange(F), np.arange(C), indexing="ij")
+    p = grid.e_to_0(grid.cell_to_e(f, c, 0))
+    z_mid = float(robot.z_of_d(0.5 * (robot.d_limits[0] + robot.d_limits[1])))
+    q, valid, reason = robot.ik(p[..., 0], p[..., 1], z_mid)
+    z_h = grid.e_to_0(grid.cell_to_e(0, 0, np.arange(H)))[:, 2]
+    d_h = robot.d_of_z(z_h)                                               # eq. 23: d(z)
+    return ColumnIK(theta1=q[..., 0], theta2=q[..., 1], reason=reason, d=d_h,
+                    d_ok=robot.within(d_h, robot.d_limits))
+
+
+def _seg_dist2(px, py, ax, ay, bx, by):
+    """Squared distance from points (px, py) to segments a-b, broadcasting."""
+    ux, uy = bx - ax, by - ay
+    L2 = ux * ux + uy * uy
+    t = ((px - ax) * ux + (py - ay) * uy) / np.where(L2 > 0, L2, 1.0)
+    t = np.clip(t, 0.0, 1.0)
+    dx, dy = px - ax - t * ux, py - ay - t * uy
+    return dx * dx + dy * dy
+
+
+def collision_masks(robot: Scara, grid: WorkspaceGrid, obstacles: np.ndarray, *,
+                    ik: ColumnIK | None = None, chunk: int = 4_000_000) -> np.ndarray:
+    """Where each solution can be without collision, for all cells at once.
+
+    Parameters
+    ----------
+    robot : Scara
+    grid : WorkspaceGrid
+    obstacles : ndarray of bool, (F, C, H)
+    ik : ColumnIK, optional
+        Precomputed :func:`column_ik`.
+    chunk : int
+        Bound on the number of point-segment pairs evaluated at once (memory).
+
+    Returns
+    -------
+    free : ndarray of bool, (2, F, C, H)
+        ``free[elbow.index]`` is where the end effector can be with that
+        elbow: the IK is valid there (eq. 23) and no link overlaps an obstacle
+        cell or leaves the matrix.
+    """
+    F, C, H = grid.shape
+    ik = column_ik(robot, grid) if ik is None else ik
+    col_ok = ik.reason == IKReason.OK                                   # (2, F, C)
+    free = col_ok[..., None] & ik.d_ok[None, None, None, :] & ~obstacles[None]
+    y_f, x_c, z_h = grid.axes_0()
+    occupied = obstacles
+
+    # -- links 1 and 2: horizontal capsules, depend on (f, c) and the solution only
+    t1 = np.where(col_ok, ik.theta1, 0.0)
+    t2 = np.where(col_ok, ik.theta2, 0.0)
+    segs = robot.link_segments(t1, t2, 0.0)
+    arm_hit = np.zeros((2, F, C), dtype=bool)
+    for name, cap in robot.links.items():
+        if cap.frame not in (1, 2):
+            continue
+        p0, p1, r = segs[name]
+        z_link = float(p0[0, 0, 0, 2])
+        # per obstacle column, the largest horizontal slack r² - Δz² over its obstacle layers
+        dz2 = (z_h - z_link) ** 2
+        slack = np.where(occupied & (dz2 <= r * r + EPS2)[None, None, :], r * r - dz2[None, None, :], -np.inf)
+        slack = slack.max(axis=2)                                       # (F, C)
+        of, oc = np.nonzero(np.isfinite(slack))
+        if of.size == 0:
+            continue
+        ox, oy, os2 = x_c[oc], y_f[of], slack[of, oc] + EPS2
+        kk, ff, cc = np.nonzero(col_ok & ~arm_hit)
+        if kk.size == 0:
+            continue
+        ax, ay = p0[kk, ff, cc, 0], p0[kk, ff, cc, 1]
+        bx, by = p1[kk, ff, cc, 0], p1[kk, ff, cc, 1]
+        hit = np.zeros(kk.size, dtype=bool)
+        step = max(1, chunk // max(1, of.size))
+        for i in range(0, kk.size, step):
+            s = slice(i, i + step)
+            d2 = _seg_dist2(ox[None, :], oy[None, :], ax[s, None], ay[s, None], bx[s, None], by[s, None])
+            hit[s] = np.any(d2 <= os2[None, :], axis=1)
+        arm_hit[kk[hit], ff[hit], cc[hit]] = True
+    free &= ~arm_hit[..., None]
+
+    # -- the quill: vertical capsule above the end effector, the same for both solutions
+    cap = robot.links.get("link3")
+    if cap is not None:
+        # frame 3 has z pointing down: frame-0 heights z_ee - p.z
+        lo = -max(cap.p0[2], cap.p1[2])
+        hi = -min(cap.p0[2], cap.p1[2])
+        quill_hit = _quill_collisions(occupied, grid, lo, hi, cap.radius)
+        free &= ~quill_hit[None]
+    return free
+
+
+def _quill_collisions(occupied: np.ndarray, grid: WorkspaceGrid, lo: float, hi: float, r: float) -> np.ndarray:
+    """(F, C, H) True where a vertical capsule from z_ee + lo to z_ee + hi
+    (radius r) above the cell's centre meets an obstacle cell or leaves the matrix."""
+    F, C, H = grid.shape
+    s, dz = grid.relation, grid.dz
+    m = int(math.floor(r / s + 1e-9))
+    # out of the matrix counts as obstacle: pad every side
+    kmin_all, kmax_all = [], []
+    offsets = []
+    for u in range(-m, m + 1):
+        for v in range(-m, m + 1):
+            h2 = (u * u + v * v) * s * s
+            if h2 > r * r + EPS2:
+                continue
+            w = math.sqrt(r * r + EPS2 - h2)
+            kmin = math.ceil((lo - w) / dz - 1e-9)
+            kmax = math.floor((hi + w) / dz + 1e-9)
+            offsets.append((u, v, kmin, kmax))
+            kmin_all.append(kmin)
+            kmax_all.append(kmax)
+    pad_lo, pad_hi = max(0, -min(kmin_all)), max(0, max(kmax_all))
+    occ = np.ones((F + 2 * m, C + 2 * m, H + pad_lo + pad_hi), dtype=bool)
+    occ[m:m + F, m:m + C, pad_lo:pad_lo + H] = occupied
+    # prefix sums along h: obstacles in layers [h + kmin, h + kmax] of a column
+    cs = np.zeros(occ.shape[:2] + (occ.shape[2] + 1,), dtype=np.int32)
+    np.cumsum(occ, axis=2, out=cs[..., 1:])
+    hit = np.zeros((F, C, H), dtype=bool)
+    hh = np.arange(H) + pad_lo
+    for u, v, kmin, kmax in offsets:
+        block = cs[m + u:m + u + F, m + v:m + v + C]
+        hit |= (block[..., hh + kmax + 1] - block[..., hh + kmin]) > 0
+    return hit
+
+
+# ---------------------------------------------------------------- one cell, as a report
+@dataclass(frozen=True)
+class Occupancy:
+    """The links' cells for one cell and one solution.
+
+    Attributes
+    ----------
+    cell : (f, c, h)
+    elbow : Elbow
+    point : (3,) ndarray
+        The cell's centre in frame 0 (eqs. 19-22).
+    q : (θ1, θ2, d) or None
+        The joints of that solution (None when the IK fails).
+    reason : IKReason
+        Why the IK of that solution fails (``IKReason.OK`` when it does not).
+    cells : dict name -> ndarray (n, 3) int
+        Cells occupied by each moving link (may lie outside the matrix).
+    hits : dict name -> ndarray (n,) bool
+        Which of those cells are obstacle cells or outside the matrix.
+    ee_in_obstacle : bool
+        The cell itself is an obstacle cell (-1).
+    free : bool
+        The planner's verdict: IK valid, the cell not an obstacle and no link
+        on an obstacle cell or outside the matrix.
+    """
+
+    cell: tuple[int, int, int]
+    elbow: Elbow
+    point: np.ndarray
+    q: tuple[float, float, float] | None
+    reason: IKReason
+    cells: dict = field(default_factory=dict)
+    hits: dict = field(default_factory=dict)
+    ee_in_obstacle: bool = False
+    free: bool = False
+
+    @property
+    def colliding_links(self) -> list[str]:
+        """Names of the links with at least one cell on an obstacle or outside the matrix."""
+        return [name for name, h in self.hits.items() if np.any(h)]
+
+    def describe(self) -> str:
+        """One line such as ``solution 2: θ1 = +12.3°, θ2 = -45.6°, d = 0.100 m — free``."""
+        head = f"solution {int(self.elbow)}: "
+        if self.q is None:
+            return head + f"no configuration — {self.reason.label}"
+        t1, t2, d = self.q
+        head += f"θ1 = {np.degrees(t1):+.1f}°, θ2 = {np.degrees(t2):+.1f}°, d = {d:.3f} m — "
+        if self.ee_in_obstacle:
+            return head + "the cell is an obstacle"
+        if self.free:
+            return head + "free"
+        return head + "collides (" + ", ".join(self.colliding_links) + ")"
+
+
+def link_occupancy(robot: Scara, grid: WorkspaceGrid, obstacles: np.ndarray, cell, elbow) -> Occupancy:
+    """The cells each moving link occupies with the end effector on ``cell``.
+
+    Parameters
+    ----------
+    robot : Scara
+    grid : WorkspaceGrid
+    obstacles : ndarray of bool, (F, C, H)
+    cell : (f, c, h), 0-based
+    elbow : Elbow (or 1 / 2)
+
+    Returns
+    -------
+    Occupancy
+        ``cells`` is empty when the IK of that solution fails.
+
+    Raises
+    ------
+    ValueError
+        If ``cell`` lies outside the matrix or ``elbow`` is not an elbow.
+    """
+    elbow = Elbow.coerce(elbow)
+    f, c, h = (int(v) for v in cell)
+    point = grid.to_point(f, c, h)                         # raises outside the matrix
+    q, valid, reason = robot.ik(*point)
+    k = elbow.index
+    ee_obst = bool(obstacles[f, c, h])
+    if not valid[k]:
+        return Occupancy(cell=(f, c, h), elbow=elbow, point=point, q=None, reason=IKReason(int(reason[k])),
+                         ee_in_obstacle=ee_obst)
+    qk = tuple(float(v) for v in q[k])
+    F, C, H = grid.shape
+    cells, hits = {}, {}
+    for name, (p0, p1, radius) in robot.link_segments(*qk).items():
+        if name == "base":
+            continue                                       # the base never moves
+        arr = capsule_cells(grid, p0, p1, radius)
+        inside = grid.contains_index(arr[:, 0], arr[:, 1], arr[:, 2])
+        hit = ~inside
+        hit[inside] = obstacles[arr[inside, 0], arr[inside, 1], arr[inside, 2]]
+        cells[name], hits[name] = arr, hit
+    free = not ee_obst and not any(np.any(v) for v in hits.values())
+    return Occupancy(cell=(f, c, h), elbow=elbow, point=point, q=qk, reason=IKReason.OK, cells=cells, hits=hits,
+                     ee_in_obstacle=ee_obst, free=free)

@@ -1,0 +1,74 @@
+"""Fixtures shared by several test files.
+
+Session-scoped: the robots, scenes and plans are immutable (frozen dataclasses) or only
+read by the tests, so one copy serves every test file.  ``tests/browser/conftest.py``
+adds the browser fixtures.
+"""
+import pytest
+
+from scara_lib import flood_fill, load_robot, load_scene, plan
+
+ROBOTS = ["cobra600", "paper_scara"]
+
+# ``--doctest-modules`` (pyproject's addopts) would import this file as a test module
+# named ``conftest``, a name ``tests/browser/conftest.py`` already holds in sys.modules
+# (neither folder is a package): "import file mismatch".  It has no doctests; it is
+# still loaded as a conftest, only not collected as a module.
+collect_ignore = ["conftest.py"]
+
+
+@pytest.fixture(scope="session", params=ROBOTS)
+def robot(request):
+    """Each robot of ``data/robots`` used by the tests, in turn."""
+    return load_robot(request.param)
+
+
+@pytest.fixture(scope="session")
+def cobra():
+    """The Adept Cobra 600 (θ1 ±105°, θ2 ±157.5°, d in [0, 0.21] m)."""
+    return load_robot("cobra600")
+
+
+@pytest.fixture(scope="session")
+def paper_robot():
+    """The teaching SCARA after the paper's Figs. 7-8 (θ1, θ2 ±170°, d in [0, 0.3] m)."""
+    return load_robot("paper_scara")
+
+
+@pytest.fixture(scope="session")
+def fig08_scene():
+    return load_scene("fig08_environment")
+
+
+def _planned(scene_name):
+    scene = load_scene(scene_name)
+    robot = load_robot(scene.robot)
+    return robot, scene, plan(robot, scene)
+
+
+@pytest.fixture(scope="session")
+def fig08():
+    """(robot, scene, plan result) of ``fig08_environment``."""
+    return _planned("fig08_environment")
+
+
+@pytest.fixture(scope="session")
+def fig15():
+    """(robot, scene, plan result) of ``fig15_elbow_change``."""
+    return _planned("fig15_elbow_change")
+
+
+def _iteration_line(world, k, **kwargs):
+    r = flood_fill(world, max_iterations=k, **kwargs)
+    line = f"iteration k = {k}: {r.n_reached} cells reached, frontier {len(r.frontiers[-1])}"
+    if r.reached and r.iterations == k:
+        line += "; destination reached"
+    return line
+
+
+@pytest.fixture(scope="session")
+def expected_iteration_line():
+    """``f(world, k, **flood_fill_kwargs)``: the line a flood-fill widget must print at
+    iteration ``k``, computed independently of the widgets' ``iteration_line``: a fill
+    stopped after ``k`` iterations (``max_iterations=k``), formatted here by hand."""
+    return _iteration_line

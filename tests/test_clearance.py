@@ -1,0 +1,262 @@
+"""Exact clearance (scara_lib.collision.clearance) and the certified check of a
+path's executed motion (scara_lib.collision.motion), against brute force."""
+import math
+
+import numpy as np
+import pytest
+
+from scara_lib import Box, load_robot, load_scene, plan
+from scara_lib.collision.clearance import (MOVING_LINKS, as_box_arrays, configuration_clearance,
+                                           min_clearance_over_boxes, moving_link_segments, point_box_distance,
+                                           segment_box_distance, signed_segment_box_distance)
+from scara_lib.collision.motion import max_point_speed, samples_needed, verify_motion
+
+LO, HI = np.zeros(3), np.array([1.0, 0.5, 2.0])
+
+
+def _dense_points(p0, p1, n):
+    t = np.linspace(0.0, 1.0, n)
+    return p0[..., None, :] + t[:, None] * (p1 - p0)[..., None, :]
+
+
+def _phi(P, lo, hi):
+    """Signed distance of points to a box: outside distance, minus depth inside."""
+    out = point_box_distance(P, lo, hi)
+    inside = np.max(np.maximum(lo - P, P - hi), axis=-1)
+    return np.where(out > 0, out, inside)
+
+
+# ---------------------------------------------------------------- segment-box distance
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_segment_box_distance_matches_dense_oracle(seed):
+    rng = np.random.default_rng(seed)
+    n, m = 3000, 2001
+    p0 = rng.uniform(-2, 3, (n, 3))
+    # a third of the segments degenerate or axis-parallel, like the robot's links
+    p1 = rng.uniform(-2, 3, (n, 3))
+    p1[: n // 6] = p0[: n // 6]
+    p1[n // 6: n // 3, 2] = p0[n // 6: n // 3, 2]
+    exact = segment_box_distance(p0, p1, LO, HI)
+    oracle = point_box_distance(_dense_points(p0, p1, m), LO, HI).min(axis=1)
+    # the oracle samples points at most L / (m - 1) apart, so it overshoots by <= half of that
+    err = np.linalg.norm(p1 - p0, axis=1) / (m - 1) / 2
+    assert np.all(exact <= oracle + 1e-12)
+    assert np.all(oracle - exact <= err + 1e-12)
+    signed = signed_segment_box_distance(p0, p1, LO, HI)
+    s_oracle = _phi(_dense_points(p0, p1, m), LO, HI).min(axis=1)
+    assert np.all(signed <= s_oracle + 1e-12)
+    assert np.all(s_oracle - signed <= err + 1e-12)
+    assert np.array_equal(signed > 0, exact > 0) and np.all(signed[exact > 0] == exact[exact > 0])
+
+
+def test_segment_box_distance_broadcasts_over_boxes():
+    rng = np.random.default_rng(5)
+    p0, p1 = rng.uniform(-1, 2, (50, 1, 3)), rng.uniform(-1, 2, (50, 1, 3))
+    lo = rng.uniform(-1, 1, (4, 3))
+    hi = lo + rng.uniform(0.1, 0.5, (4, 3))
+    d = segment_box_distance(p0, p1, lo, hi)
+    assert d.shape == (50, 4)
+    for k in range(4):
+        np.testing.assert_allclose(d[:, k], segment_box_distance(p0[:, 0], p1[:, 0], lo[k], hi[k]), atol=1e-15)
+
+
+@pytest.mark.parametrize("p0, p1, expected", [
+    ((2.0, -1.0, 0.5), (2.0, 3.0, 0.5), 1.0),                # parallel to the face x = 1, 1 m away
+    ((1.5, 0.1, -1.0), (1.5, 0.4, 3.0), 0.5),                # parallel to an edge direction (z)
+    ((-1.0, 0.25, 1.0), (2.0, 0.25, 1.0), 0.0),              # crossing through the box
+    ((1.0, -1.0, 1.0), (1.0, 2.0, 1.0), 0.0),                # lying in the face x = 1
+    ((2.0, 0.0, 1.0), (1.0, 0.0, 1.0), 0.0),                 # ending on the face x = 1 (touching)
+    ((1.0, 0.5, -1.0), (1.0, 0.5, 3.0), 0.0),                # along an edge
+    ((2.0, 1.5, 3.0), (1.0, 0.5, 2.0), 0.0),                 # ending on the corner (1, 0.5, 2)
+    ((0.2, 0.1, 0.3), (0.8, 0.4, 1.9), 0.0),                 # fully inside
+    ((3.0, 2.5, 4.0), (3.0, 2.5, 4.0), math.sqrt(12.0)),     # degenerate: a point off the corner
+    ((0.5, 0.2, 3.0), (0.5, 0.2, 3.0), 1.0),                 # degenerate: a point above the top face
+    ((2.0, 1.5, 3.0), (5.0, 4.5, 6.0), math.sqrt(3.0)),      # far along the diagonal: nearest end to corner
+    ((3.0, -1.0, 1.0), (-1.0, 3.0, 1.0), 0.5 / math.sqrt(2)),  # skew past the z-edge at (1, 0.5), line x + y = 2
+])
+def test_segment_box_distance_hand_cases(p0, p1, expected):
+    assert segment_box_distance(p0, p1, LO, HI) == pytest.approx(expected, abs=1e-12)
+    assert segment_box_distance(p1, p0, LO, HI) == pytest.approx(expected, abs=1e-12)
+
+
+def test_signed_distance_inside_is_minus_depth():
+    # through the box along x at y = 0.1, z = 1: deepest points are 0.1 from the face y = 0
+    assert signed_segment_box_distance((-1, 0.1, 1.0), (2, 0.1, 1.0), LO, HI) == pytest.approx(-0.1)
+    # along the box's long axis through its centre: depth min(0.5, 0.25) = 0.25
+    assert signed_segment_box_distance((0.5, 0.25, -1), (0.5, 0.25, 3), LO, HI) == pytest.approx(-0.25)
+    # a diagonal through the inside: deepest point is the centre (0.5, 0.25, 1), depth 0.25
+    assert signed_segment_box_distance((0, 0, 0), (1, 0.5, 2), LO, HI) == pytest.approx(-0.25)
+    # touching a face from outside: 0, not negative
+    assert signed_segment_box_distance((2.0, 0.2, 1.0), (1.0, 0.2, 1.0), LO, HI) == 0.0
+
+
+def test_bad_shapes_name_the_argument():
+    with pytest.raises(ValueError, match="p1"):
+        segment_box_distance([0, 0, 0], [0, 0], LO, HI)
+    with pytest.raises(ValueError, match="lo"):
+        signed_segment_box_distance([0, 0, 0], [1, 0, 0], 0.0, HI)
+
+
+# ---------------------------------------------------------------- configurations
+def test_configuration_clearance_hand_value():
+    robot = load_robot("cobra600")                 # stretched along +x: link 2 from x = 0.325 to 0.6, z = 0.412
+    post = Box((0.40, 0.10, 0.0), (0.50, 0.20, 0.50), "post")
+    cc = configuration_clearance(robot, [post], 0.0, 0.0, 0.0)
+    # link 2: 0.10 m gap to the face y = 0.1, radius 0.05; link 1: corner (0.325..0.4, 0.1) gap 0.125, r 0.06
+    assert float(cc.clearance) == pytest.approx(0.10 - 0.05, abs=1e-12)
+    assert MOVING_LINKS[int(cc.link)] == "link2" and int(cc.box) == 0
+    per_link = {name: float(min_clearance_over_boxes(p0, p1, r, [post])[0])
+                for name, (p0, p1, r) in moving_link_segments(robot, 0.0, 0.0, 0.0).items()}
+    assert per_link["link1"] == pytest.approx(math.hypot(0.075, 0.10) - 0.06, abs=1e-12)
+    assert per_link["link3"] == pytest.approx(math.hypot(0.10, 0.10) - 0.015, abs=1e-12)
+    # a box through link 2's axis: -(depth of the axis + radius); the axis at y = 0 is 0.05 deep
+    block = Box((0.40, -0.05, 0.30), (0.50, 0.05, 0.50), "block")
+    assert float(configuration_clearance(robot, [block], 0.0, 0.0, 0.0).clearance) == pytest.approx(-0.05 - 0.05)
+
+
+def test_moving_link_segments_match_link_segments():
+    robot = load_robot("paper_scara")
+    rng = np.random.default_rng(3)
+    q = [rng.uniform(-3, 3, 100), rng.uniform(-3, 3, 100), rng.uniform(0, 0.3, 100)]
+    ours, ref = moving_link_segments(robot, *q), robot.link_segments(*q)
+    assert list(ours) == list(MOVING_LINKS)
+    for name in MOVING_LINKS:
+        for k in (0, 1):
+            np.testing.assert_allclose(ours[name][k], ref[name][k], atol=1e-15)
+
+
+def test_no_boxes_is_infinite_clearance():
+    robot = load_robot("cobra600")
+    cc = configuration_clearance(robot, [], [0.0, 0.1], 0.2, 0.0)
+    assert np.all(np.isinf(cc.clearance)) and np.all(cc.box == -1)
+    check = verify_motion(robot, [], [[0, 0, 0], [0.1, 0.2, 0.0]])
+    assert check.safe and check.clearance == math.inf and check.describe() == "clear: no obstacles"
+
+
+# ---------------------------------------------------------------- motion
+def _dense_min(robot, boxes, joints, tolerance, factor=10):
+    """Clearance minimum over each segment sampled ``factor`` times more densely."""
+    q = np.asarray(joints, float)
+    if len(q) == 1:
+        return float(configuration_clearance(robot, boxes, *q.T).clearance.min())
+    n = samples_needed(robot, q[:-1], q[1:], tolerance) * factor
+    cfg = np.concatenate([q[i] + np.linspace(0, 1, n[i] + 1)[:, None] * (q[i + 1] - q[i]) for i in range(len(n))])
+    return float(configuration_clearance(robot, boxes, *cfg.T).clearance.min())
+
+
+def _assert_certified(robot, boxes, joints, tolerance):
+    check = verify_motion(robot, boxes, joints, tolerance=tolerance)
+    dense = _dense_min(robot, boxes, joints, tolerance)
+    assert check.clearance <= dense + 1e-12
+    assert check.clearance >= dense - tolerance - 1e-9
+    if len(joints) > 1:
+        assert check.segment_clearance.shape == (len(joints) - 1,)
+        assert check.segment_clearance.min() == pytest.approx(check.clearance, abs=1e-15)
+    return check
+
+
+def test_max_point_speed_and_samples():
+    robot = load_robot("paper_scara")        # a = 0.40, c = 0.30, link 2 radius 0.04, quill 0.015
+    R1, R2 = max_point_speed(robot)
+    assert R1 == pytest.approx(0.40 + 0.30 + 0.04) and R2 == pytest.approx(0.30 + 0.04)
+    n = samples_needed(robot, np.zeros((2, 3)), [[0.1, -0.2, 0.05], [0, 0, 0]], 1e-3)
+    assert n.tolist() == [math.ceil((0.1 * R1 + 0.2 * R2 + 0.05) / 1e-3), 1]
+    # the bound is a real bound: no link point moves farther than |Δθ1| R1 + |Δθ2| R2 + |Δd|
+    rng = np.random.default_rng(8)
+    qa = rng.uniform([-2.9, -2.9, 0], [2.9, 2.9, 0.3], (2000, 3))
+    qb = qa + rng.normal(0, 1e-3, (2000, 3))
+    bound = np.abs(qb - qa) @ [R1, R2, 1.0]
+    pa, pb = robot.link_points(*qa.T, spacing=0.01), robot.link_points(*qb.T, spacing=0.01)
+    for name in MOVING_LINKS:
+        assert np.all(np.linalg.norm(pb[name] - pa[name], axis=-1).max(axis=-1) <= bound * (1 + 1e-9) + 1e-15)
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2, 3])
+def test_verify_motion_random_paths(seed):
+    rng = np.random.default_rng(seed)
+    robot = load_robot("cobra600" if seed % 2 else "paper_scara")
+    boxes = [Box(lo, lo + rng.uniform(0.05, 0.2, 3), f"b{k}")
+             for k, lo in enumerate(rng.uniform([-0.6, -0.6, 0.1], [0.6, 0.6, 0.5], (4, 3)))]
+    lim = np.array([robot.theta1_limits, robot.theta2_limits, robot.d_limits])
+    joints = rng.uniform(lim[:, 0], lim[:, 1], (6, 3))
+    tol = [5e-4, 2e-3, 1e-2, 5e-3][seed]
+    _assert_certified(robot, boxes, joints, tol)
+
+
+def test_single_waypoint_is_one_configuration():
+    robot, scene = load_robot("cobra600"), load_scene("fig08_environment")
+    check = verify_motion(robot, scene, [scene.start])
+    exact = float(configuration_clearance(robot, scene, *np.array(scene.start)[:, None]).clearance[0])
+    assert check.samples == 1 and check.segment_clearance.shape == (0,)
+    assert check.clearance == pytest.approx(exact - 2.5e-4) and check.worst.where == "waypoint 0"
+
+
+PLAN_SCENES = ["fig08_environment", "paper_fig08", "fig14_path_a", "fig14_path_b",
+               "fig15_elbow_change", "cobra600_elbow_ring"]
+
+
+@pytest.fixture(scope="module")
+def plans():
+    out = {}
+    for name in PLAN_SCENES:
+        scene = load_scene(name)
+        robot = scene.load_robot()
+        out[name] = (robot, scene, plan(robot, scene))
+    return out
+
+
+@pytest.mark.parametrize("name", PLAN_SCENES)
+def test_verify_motion_real_plans(plans, name):
+    robot, scene, result = plans[name]
+    assert result.reached
+    check = _assert_certified(robot, scene, result.joints, 5e-4)
+    assert check.within_limits
+
+
+@pytest.mark.parametrize("name, link, obstacle, depth_mm", [
+    ("fig15_elbow_change", "link2", "blue post", 10.2),
+    ("cobra600_elbow_ring", "link2", "post", 9.4),
+    ("fig14_path_b", "link3", "block E", 5.0),
+])
+def test_known_collisions_of_paper_plans(plans, name, link, obstacle, depth_mm):
+    """The cell model accepts these paths, but the executed motion enters a box."""
+    robot, scene, result = plans[name]
+    check = verify_motion(robot, scene, result.joints)
+    assert not check.safe and check.describe().startswith(f"collides: {link} ")
+    assert (check.worst.link, check.worst.obstacle) == (link, obstacle)
+    assert -check.worst.clearance * 1e3 == pytest.approx(depth_mm, abs=0.7)
+    assert check.clearance == pytest.approx(check.worst.clearance - check.tolerance / 2)
+
+
+@pytest.mark.parametrize("name", ["fig08_environment", "paper_fig08", "fig14_path_a"])
+def test_clear_plans_are_safe(plans, name):
+    robot, scene, result = plans[name]
+    check = verify_motion(robot, scene, result.joints)
+    assert check.safe and check.describe().startswith("clear: ")
+
+
+def test_joint_limits_are_checked_at_waypoints():
+    robot = load_robot("cobra600")
+    check = verify_motion(robot, [], [[0, 0, 0], [0, 3.0, 0]])      # θ2 = 3 rad > 157.5°
+    assert not check.safe and check.limit_violations == (1,) and "joint limits" in check.describe()
+
+
+# ---------------------------------------------------------------- bad input
+@pytest.mark.parametrize("joints", [np.zeros((3, 2)), np.zeros(3), np.zeros((0, 3)), [[0, 0, np.nan]],
+                                    [[0, 0, np.inf], [0, 0, 0]], "abc", [[0, "x", 0]]])
+def test_bad_joints(joints):
+    with pytest.raises(ValueError, match="joints"):
+        verify_motion(load_robot("cobra600"), [], joints)
+
+
+@pytest.mark.parametrize("tolerance", [0, -1e-3, np.nan, np.inf, "1", True])
+def test_bad_tolerance(tolerance):
+    with pytest.raises(ValueError, match="tolerance"):
+        verify_motion(load_robot("cobra600"), [], [[0, 0, 0]], tolerance=tolerance)
+
+
+def test_bad_boxes():
+    with pytest.raises(ValueError, match="boxes"):
+        verify_motion(load_robot("cobra600"), [((0, 0, 0), (1, 1, 1))], [[0, 0, 0]])
+    with pytest.raises(ValueError, match="boxes"):
+        as_box_arrays(3)
