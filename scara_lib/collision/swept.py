@@ -43,7 +43,7 @@ import numpy as np
 from ..grid import WorkspaceGrid
 from ..kinematics import Scara
 from .cells import ColumnIK
-from .clearance import as_box_arrays, min_clearance_over_boxes, moving_link_segments
+from .clearance import BoxArrays, as_box_arrays, min_clearance_over_boxes, moving_link_segments
 from .motion import max_point_speed, samples_needed
 
 __all__ = ["SafeMasks", "safe_masks", "quill_span"]
@@ -67,8 +67,8 @@ class SafeMasks:
         The elbow change at this cell (a swing through θ2 = 0) keeps
         ``>= margin``; only computed inside ``band`` (False elsewhere).
     cell_clearance : ndarray, (2, F, C, H)
-        Exact clearance of each cell's configuration (metres; ``-inf`` where
-        the IK fails).
+        Clearance of each cell's configuration (metres; ``-inf`` where the IK
+        fails): exact up to ``margin + 0.1`` m, a lower bound above that.
     refined : int
         Moves whose cheap bound did not suffice and that were sampled.
     """
@@ -118,20 +118,46 @@ def _quill_clearance(dxy, dz, radius):
     return np.sqrt(dxy * dxy + dz * dz).min(axis=-1) - radius
 
 
-def _arm_clearance(robot, boxes, theta1, theta2):
-    """Exact clearance of links 1 and 2 (they do not depend on d), shape of theta1."""
+#: (configuration, box) pairs whose cheap distance bound exceeds the margin
+#: by this much keep the bound instead of the exact distance (metres)
+_FAR = 0.03
+
+
+def _arm_clearance(robot, boxes, theta1, theta2, margin=0.0):
+    """A lower bound of the clearance of links 1 and 2 (exact where it is
+    below ``margin + _FAR``), shape of theta1; they do not depend on d.
+
+    The exact segment-box distance is the expensive part, so it is computed
+    only for the (configuration, box) pairs a cheap bound cannot decide: the
+    distance of a segment to a box is at least the vertical gap (links 1 and
+    2 stay at fixed heights: T1, T2 rotate about z), and at least the
+    horizontal distance of its midpoint to the box's footprint less half its
+    length.  Pairs with ``bound - radius >= margin + _FAR`` count as that
+    bound."""
     segs = moving_link_segments(robot, theta1, theta2, 0.0)
     out = np.full(np.shape(theta1), np.inf)
     for name in ("link1", "link2"):
         p0, p1, r = segs[name]
-        out = np.minimum(out, min_clearance_over_boxes(p0, p1, r, boxes)[0])
+        p0, p1 = p0.reshape(-1, 3), p1.reshape(-1, 3)
+        mid, half = (p0 + p1) / 2, np.linalg.norm((p1 - p0)[:, :2], axis=1) / 2
+        z0, z1 = np.minimum(p0[:, 2], p1[:, 2]), np.maximum(p0[:, 2], p1[:, 2])
+        bound = np.maximum(_gap_z(z0, z1, boxes.lo, boxes.hi),
+                           _rect_distance(mid[:, 0], mid[:, 1], boxes.lo, boxes.hi) - half[:, None]) - r   # (n, B)
+        for k in range(len(boxes.lo)):
+            idx = np.flatnonzero(bound[:, k] < margin + _FAR)
+            if idx.size:
+                one = BoxArrays(boxes.lo[k:k + 1], boxes.hi[k:k + 1], boxes.names[k:k + 1])
+                bound[idx, k] = min_clearance_over_boxes(p0[idx], p1[idx], r, one)[0]    # exact there
+        best = bound.min(axis=1) if bound.shape[1] else np.full(len(p0), np.inf)
+        out = np.minimum(out, best.reshape(np.shape(theta1)))
     return out
 
 
-def _sampled(robot, boxes, qa, qb, n, z_lo, z_hi, r_q):
+def _sampled(robot, boxes, qa, qb, n, z_lo, z_hi, r_q, arm_needed, margin):
     """Motions qa -> qb (M, 2) (θ1, θ2; d fixed) sampled at s = j/n, j = 0..n:
-    the smallest clearance of links 1-2 (M,) and of the quill per layer (M, H)
-    over the samples, and the slack δ/(2n) (M,) that certifies them."""
+    the smallest clearance of links 1-2 (M,; +inf where not ``arm_needed``)
+    and of the quill per layer (M, H) over the samples, and the slack
+    δ/(2n) (M,) that certifies them."""
     M = len(qa)
     R1, R2 = max_point_speed(robot)
     slack = (np.abs(qb[:, 0] - qa[:, 0]) * R1 + np.abs(qb[:, 1] - qa[:, 1]) * R2) / (2 * n)
@@ -144,7 +170,10 @@ def _sampled(robot, boxes, qa, qb, n, z_lo, z_hi, r_q):
     for b0 in range(0, owner_all.size, _BLOCK):
         owner, j = owner_all[b0:b0 + _BLOCK], j_all[b0:b0 + _BLOCK]
         q = qa[owner] + (j / n[owner])[:, None] * (qb[owner] - qa[owner])
-        np.minimum.at(arm, owner, _arm_clearance(robot, boxes, q[:, 0], q[:, 1]))
+        # links 1-2 are the expensive part: only where their cheap bound did not decide
+        sel = arm_needed[owner]
+        if sel.any():
+            np.minimum.at(arm, owner[sel], _arm_clearance(robot, boxes, q[sel, 0], q[sel, 1], margin))
         ee = robot.fk(q[:, 0], q[:, 1], 0.0)
         np.minimum.at(dxy_min, owner, _rect_distance(ee[:, 0], ee[:, 1], boxes.lo, boxes.hi))
     dz = _gap_z(z_lo, z_hi, boxes.lo, boxes.hi)                      # (H, B)
@@ -152,7 +181,7 @@ def _sampled(robot, boxes, qa, qb, n, z_lo, z_hi, r_q):
     return arm, quill, slack
 
 
-def _certify(robot, boxes, qa, qb, need, margin, tolerance, z_lo, z_hi, r_q):
+def _certify(robot, boxes, qa, qb, need, margin, tolerance, z_lo, z_hi, r_q, arm_ok=None):
     """Which layers of motions qa -> qb (M, 2) keep ``margin`` all along, (M, H) bool.
 
     Adaptive: a motion is sampled coarsely first; it is accepted as soon as
@@ -160,15 +189,18 @@ def _certify(robot, boxes, qa, qb, need, margin, tolerance, z_lo, z_hi, r_q):
     the margin, and sampled four times finer otherwise, up to the ``n`` at
     which samples are ``tolerance`` apart (then an undecided motion is refused:
     it is within ``tolerance`` of the margin).  ``need`` (M, H): the layers
-    that matter (both ends free).
+    that matter (both ends free); ``arm_ok`` (M,): links 1-2 already known to
+    keep the margin (then only the quill is sampled).
     """
     M, H = need.shape
     ok = np.zeros((M, H), dtype=bool)
+    arm_needed = np.ones(M, dtype=bool) if arm_ok is None else ~arm_ok
     n_max = samples_needed(robot, np.c_[qa, np.zeros(M)], np.c_[qb, np.zeros(M)], tolerance)
     n = np.minimum(n_max, 4)
     todo = np.flatnonzero(need.any(axis=1))
     while todo.size:
-        arm, quill, slack = _sampled(robot, boxes, qa[todo], qb[todo], n[todo], z_lo, z_hi, r_q)
+        arm, quill, slack = _sampled(robot, boxes, qa[todo], qb[todo], n[todo], z_lo, z_hi, r_q, arm_needed[todo],
+                                     margin)
         lb = np.minimum(arm[:, None], quill) - slack[:, None]
         sample_min = np.minimum(arm[:, None], quill)
         nd = need[todo]
@@ -220,7 +252,7 @@ def safe_masks(robot: Scara, grid: WorkspaceGrid, boxes, ik: ColumnIK, band: np.
     R1, R2 = max_point_speed(robot)
 
     # -- cells: exact clearance of each configuration
-    arm = np.where(col_ok, _arm_clearance(robot, B, t1, t2), -np.inf)            # (2, F, C)
+    arm = np.where(col_ok, _arm_clearance(robot, B, t1, t2, margin), -np.inf)    # (2, F, C)
     Y, X = np.meshgrid(y_f, x_c, indexing="ij")
     dxy = _rect_distance(X, Y, B.lo, B.hi)                                       # (F, C, B)
     dz = _gap_z(z_lo, z_hi, B.lo, B.hi)                                          # (H, B)
@@ -253,7 +285,8 @@ def safe_masks(robot: Scara, grid: WorkspaceGrid, boxes, ik: ColumnIK, band: np.
             A = np.stack([t1[kk, ff, cc], t2[kk, ff, cc]], axis=-1)
             Bq = np.stack([t1[kk, fb, cb], t2[kk, fb, cb]], axis=-1)
             need = both[kk, ff, cc] & ~ok[kk, ff, cc]
-            ok[kk, ff, cc] |= _certify(robot, B, A, Bq, need, margin, tolerance, z_lo, z_hi, r_q)
+            ok[kk, ff, cc] |= _certify(robot, B, A, Bq, need, margin, tolerance, z_lo, z_hi, r_q,
+                                       arm_ok=arm_lb[kk, ff, cc] >= margin)
         # the same motion serves both directions of the edge
         i_plus = int(np.flatnonzero((MOVES == np.eye(3, dtype=int)[axis]).all(axis=1))[0])
         i_minus = int(np.flatnonzero((MOVES == -np.eye(3, dtype=int)[axis]).all(axis=1))[0])
