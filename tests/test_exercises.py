@@ -323,7 +323,8 @@ CHECKERS = {
 
 
 def test_the_table_names_every_checker_and_wrong_solution(nb, wrong):
-    checkers = {n for n in ex.__all__ if n.startswith("check_")}
+    from scara_lib.exercises import nb06_real_arm         # notebook 06's: tests/test_exercises_06.py
+    checkers = {n for n in ex.__all__ if n.startswith("check_")} - set(nb06_real_arm.__all__)
     assert set(CHECKERS) | {"check_elbow_goal"} == checkers
     for name, (right, wrongs) in CHECKERS.items():
         assert callable(nb[right]) and all(w in wrong for w in wrongs), name

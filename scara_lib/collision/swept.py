@@ -206,7 +206,7 @@ def _certify(robot, boxes, qa, qb, need, margin, tolerance, z_lo, z_hi, r_q, arm
         nd = need[todo]
         accepted = nd & (lb >= margin)
         refused = nd & (sample_min < margin)
-        ok[todo] = accepted
+        ok[todo] |= accepted              # layers accepted in an earlier pass stay accepted
         undecided = nd & ~accepted & ~refused
         again = undecided.any(axis=1) & (n[todo] < n_max[todo])
         need = need.copy()
@@ -251,7 +251,7 @@ def safe_masks(robot: Scara, grid: WorkspaceGrid, boxes, ik: ColumnIK, band: np.
     t2 = np.where(col_ok, ik.theta2, 0.0)
     R1, R2 = max_point_speed(robot)
 
-    # -- cells: exact clearance of each configuration
+    # -- cells: clearance of each configuration (exact below margin + _FAR)
     arm = np.where(col_ok, _arm_clearance(robot, B, t1, t2, margin), -np.inf)    # (2, F, C)
     Y, X = np.meshgrid(y_f, x_c, indexing="ij")
     dxy = _rect_distance(X, Y, B.lo, B.hi)                                       # (F, C, B)

@@ -30,6 +30,8 @@ Checkers per notebook (one module each)
 04  :mod:`.nb04_workspace`: :func:`check_cell_to_point`, :func:`check_point_to_cell`
 05  :mod:`.nb05_planner`: :func:`check_crossover_band`, :func:`check_elbow_goal`,
     :func:`check_fewest_switches`
+06  :mod:`.nb06_real_arm`: :func:`check_inflated_radius`, :func:`check_move_is_safe`,
+    :func:`check_colliding_scene`
 
 The runner, the report and its formatting are in :mod:`._report`.
 
@@ -50,6 +52,7 @@ from .nb02_footprint import check_footprint, check_footprint_fill, check_markabl
 from .nb03_kinematics import check_arrival_solution, check_ik_branch, check_T2
 from .nb04_workspace import check_cell_to_point, check_point_to_cell
 from .nb05_planner import check_crossover_band, check_elbow_goal, check_fewest_switches, example_switch_problem
+from .nb06_real_arm import check_colliding_scene, check_inflated_radius, check_move_is_safe
 
 __all__ = [
     "CheckReport",
@@ -58,5 +61,6 @@ __all__ = [
     "check_arrival_solution", "check_T2", "check_ik_branch",
     "check_cell_to_point", "check_point_to_cell",
     "check_crossover_band", "check_elbow_goal", "check_fewest_switches",
+    "check_inflated_radius", "check_move_is_safe", "check_colliding_scene",
     "example_world", "example_switch_problem",
 ]

@@ -13,6 +13,8 @@ draw_link_in_box_top    zoomed top view: the arm at one configuration, the boxes
 draw_link_in_box_side   the vertical cut through the link's deepest point, across the link
 draw_elbow_swing        frames of one linearly interpolated move (the elbow change
                         through θ2 = 0) and the end effector's trace
+draw_swing_excursion    along that move: the end effector's distance from its cell centre
+                        and from the full-reach circle
 draw_segment_clearance  certified clearance per path segment, several plans, zero and margin lines
 draw_joint_steps        max |Δθ1|, |Δθ2| of every path segment as bars (degrees)
 draw_worst_top          a plan from above with the arm drawn at its worst configuration
@@ -22,13 +24,14 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from matplotlib.patches import Circle, Rectangle
+from matplotlib.patches import Polygon, Rectangle
 
 from ..collision.cells import capsule_cells
 from .planner import PALETTES, draw_path_top
 from .robot import _axes2d, draw_boxes_top, draw_robot_top
 
-__all__ = ["draw_link_in_box_top", "draw_link_in_box_side", "draw_elbow_swing", "draw_segment_clearance",
+__all__ = ["draw_link_in_box_top", "draw_link_in_box_side", "draw_elbow_swing", "draw_swing_excursion",
+           "draw_segment_clearance",
            "draw_joint_steps", "draw_worst_top"]
 
 #: colours: the grid's obstacle cells, the link's occupied cells, the worst link
@@ -86,18 +89,15 @@ def draw_link_in_box_top(robot, q, boxes, *, ax=None, link="link2", box=None, gr
     list of artists
     """
     ax = _axes2d(ax)
-    artists = list(draw_boxes_top(boxes, ax=ax))
+    artists = list(draw_boxes_top(boxes, ax=ax, labels=False))
     segs = robot.link_segments(*q)
     p0, p1, r = segs[link]
     if grid is not None and obstacle_cells is not None:
         h = _layer_of(grid, 0.5 * (p0[2] + p1[2]))
         y_f, x_c, _ = grid.axes_0()
-        s = grid.relation
-        for f, c in np.argwhere(obstacle_cells[:, :, h]):
-            rect = Rectangle((x_c[c] - s / 2, y_f[f] - s / 2), s, s, facecolor=OBSTACLE_CELL_COLOR, alpha=0.25,
-                             edgecolor=OBSTACLE_CELL_COLOR, lw=0.5, zorder=1)
-            ax.add_patch(rect)
-            artists.append(rect)
+        ff, cc = np.nonzero(obstacle_cells[:, :, h])
+        artists.append(ax.scatter(x_c[cc], y_f[ff], s=16, c=OBSTACLE_CELL_COLOR, marker="s", zorder=11,
+                                  label="obstacle-cell centres (same layer)"))
         cells = capsule_cells(grid, p0, p1, r)
         cells = cells[cells[:, 2] == h]
         inside = grid.contains_index(cells[:, 0], cells[:, 1], cells[:, 2])
@@ -114,27 +114,33 @@ def draw_link_in_box_top(robot, q, boxes, *, ax=None, link="link2", box=None, gr
                        label=f"{link} axis")
     artists.append(ax_ln)
     b = box if box is not None else boxes[0]
-    cx, cy = (b.lo[0] + b.hi[0]) / 2, (b.lo[1] + b.hi[1]) / 2
+    pc, _ = _deepest_axis_point(p0, p1, b)
+    near = np.clip(pc, b.lo, b.hi)
+    cx, cy = (pc[0] + near[0]) / 2, (pc[1] + near[1]) / 2
+    if b.name:
+        artists.append(ax.text((b.lo[0] + b.hi[0]) / 2, b.hi[1] + 0.005, b.name, fontsize=8, ha="center",
+                               va="bottom", zorder=13, clip_on=True))
     ax.set_xlim(cx - half_width, cx + half_width)
     ax.set_ylim(cy - half_width, cy + half_width)
     ax.set_aspect("equal")
     ax.set_xlabel("x0 (m)")
     ax.set_ylabel("y0 (m)")
-    artists.append(ax.legend(loc="lower left", fontsize=7))
+    artists.append(ax.legend(loc="upper left", fontsize=7))
     return artists
 
 
 def draw_link_in_box_side(robot, q, box, *, ax=None, link="link2", grid=None, obstacle_cells=None,
                           half_width=0.1):
-    """The vertical plane through the link's deepest point in ``box``, across the link.
+    """Side view of the link and ``box``, looking horizontally across the penetration.
 
-    The plane contains z0 and is perpendicular to the (horizontal) link's axis,
-    so the link's capsule is cut in a disc of its radius and the box in a
-    rectangle; the horizontal coordinate ``s`` is measured along the plane from
-    the deepest axis point.  With ``grid`` and ``obstacle_cells`` the centres of
-    the grid's obstacle cells lying within half a cell of the plane are drawn
-    as dark dots: the paper's rule calls the link in collision only if one of
-    them falls inside the disc.
+    The horizontal axis ``s`` runs along the horizontal direction from the
+    link axis's deepest point (nearest to ``box``) to the box's nearest point;
+    everything is projected on the vertical plane through that point along that
+    direction: the link as its capsule's outline, the box as a rectangle.  With
+    ``grid`` and ``obstacle_cells`` the centres of the grid's obstacle cells
+    lying within half a cell of that plane are dark squares and the centres of
+    the cells the link occupies (same slab) green dots: the paper's rule calls
+    the link in collision only if a green dot sits on a dark square.
 
     Returns
     -------
@@ -143,47 +149,62 @@ def draw_link_in_box_side(robot, q, box, *, ax=None, link="link2", grid=None, ob
     ax = _axes2d(ax, figsize=(5.0, 5.0))
     p0, p1, r = robot.link_segments(*q)[link]
     p0, p1 = np.asarray(p0, float), np.asarray(p1, float)
-    u = p1 - p0
-    u[2] = 0.0
-    u /= np.linalg.norm(u)
-    n = np.array([-u[1], u[0], 0.0])
     pc, sd = _deepest_axis_point(p0, p1, box)
+    d = np.clip(pc, box.lo, box.hi) - pc
+    d[2] = 0.0
+    if np.linalg.norm(d) < 1e-9:                     # axis inside the footprint: look across the link
+        u = p1 - p0
+        d = np.array([-u[1], u[0], 0.0])
+    d /= np.linalg.norm(d)
+    n = np.array([-d[1], d[0], 0.0])                 # the viewing direction (horizontal)
+    proj = lambda P: ((np.asarray(P, float) - pc) @ d, np.asarray(P, float)[..., 2])
     artists = []
-    # the box cut by the vertical line pc + s n: an interval of s (the footprint is a rectangle)
-    lo_s, hi_s = -np.inf, np.inf
-    for i in (0, 1):
-        if abs(n[i]) < 1e-12:
-            if not (box.lo[i] <= pc[i] <= box.hi[i]):
-                lo_s, hi_s = 1.0, 0.0
-            continue
-        a, b = (box.lo[i] - pc[i]) / n[i], (box.hi[i] - pc[i]) / n[i]
-        lo_s, hi_s = max(lo_s, min(a, b)), min(hi_s, max(a, b))
-    if lo_s < hi_s:
-        rect = Rectangle((lo_s, box.lo[2]), hi_s - lo_s, box.hi[2] - box.lo[2], facecolor="0.35", alpha=0.45,
-                         edgecolor="k", hatch="//", lw=0.8, zorder=2, label=f"{box.name or 'box'} (cut)")
-        ax.add_patch(rect)
-        artists.append(rect)
-    disc = Circle((0.0, pc[2]), r, facecolor="#0072B2", alpha=0.45, edgecolor="k", lw=0.8, zorder=4,
-                  label=f"{link} (cut), radius {1000 * r:.0f} mm")
-    ax.add_patch(disc)
-    artists.append(disc)
-    (c,) = ax.plot([0.0], [pc[2]], "+", color="k", ms=8, zorder=5)
-    artists.append(c)
+    corners = np.array([[x, y, 0.0] for x in (box.lo[0], box.hi[0]) for y in (box.lo[1], box.hi[1])])
+    cs = (corners - pc) @ d
+    rect = Rectangle((cs.min(), box.lo[2]), cs.max() - cs.min(), box.hi[2] - box.lo[2], facecolor="0.35",
+                     alpha=0.45, edgecolor="k", hatch="//", lw=0.8, zorder=2, label=box.name or "box")
+    ax.add_patch(rect)
+    artists.append(rect)
+    (s0, z0), (s1, z1) = proj(p0), proj(p1)
+    ang = np.linspace(0, 2 * np.pi, 181)
+    L = np.hypot(s1 - s0, z1 - z0)
+    if L > 1e-12:
+        e = np.array([s1 - s0, z1 - z0]) / L
+        nrm = np.array([-e[1], e[0]])
+        half = np.linspace(-np.pi / 2, np.pi / 2, 61)
+        cap1 = np.array([s1, z1]) + r * (np.cos(half)[:, None] * e + np.sin(half)[:, None] * nrm)
+        cap0 = np.array([s0, z0]) - r * (np.cos(half)[:, None] * e + np.sin(half)[:, None] * nrm)
+        outline = np.vstack([cap1, cap0])
+    else:
+        outline = np.stack([s0 + r * np.cos(ang), z0 + r * np.sin(ang)], axis=-1)
+
+    poly = Polygon(outline, closed=True, facecolor="#0072B2", alpha=0.45, edgecolor="k", lw=0.8, zorder=4,
+                   label=f"{link}, radius {1000 * r:.0f} mm")
+    ax.add_patch(poly)
+    artists.append(poly)
+    (axl,) = ax.plot([s0, s1], [z0, z1], "-", color=WORST_COLOR, lw=1.5, zorder=5, label=f"{link} axis")
+    artists.append(axl)
     if grid is not None and obstacle_cells is not None:
+        slab = grid.relation / 2
         idx = np.argwhere(obstacle_cells)
         pts = grid.to_point(idx[:, 0], idx[:, 1], idx[:, 2])
-        along = (pts - pc) @ u
-        s = (pts - pc) @ n
-        near = (np.abs(along) <= grid.relation / 2) & (np.abs(s) <= half_width) & \
+        near = (np.abs((pts - pc) @ n) <= slab) & (np.abs((pts - pc) @ d) <= half_width) & \
                (np.abs(pts[:, 2] - pc[2]) <= half_width)
-        artists.append(ax.scatter(s[near], pts[near, 2], s=12, c=OBSTACLE_CELL_COLOR, zorder=6,
-                                  label="obstacle-cell centres near the cut"))
+        artists.append(ax.scatter(((pts - pc) @ d)[near], pts[near, 2], s=16, c=OBSTACLE_CELL_COLOR, marker="s",
+                                  zorder=6, label="obstacle-cell centres"))
+        cells = capsule_cells(grid, p0, p1, r)
+        cells = cells[grid.contains_index(cells[:, 0], cells[:, 1], cells[:, 2])]
+        if len(cells):
+            cp = grid.to_point(cells[:, 0], cells[:, 1], cells[:, 2])
+            keep = np.abs((cp - pc) @ n) <= slab
+            artists.append(ax.scatter(((cp - pc) @ d)[keep], cp[keep, 2], s=14, c=LINK_CELL_COLOR,
+                                      edgecolors="k", linewidths=0.4, zorder=7, label=f"cells {link} occupies"))
     ax.set_xlim(-half_width, half_width)
     ax.set_ylim(pc[2] - half_width, pc[2] + half_width)
     ax.set_aspect("equal")
-    ax.set_xlabel("s across the link (m)")
+    ax.set_xlabel("s (m), horizontal, towards the box")
     ax.set_ylabel("z0 (m)")
-    artists.append(ax.legend(loc="lower left", fontsize=7))
+    artists.append(ax.legend(loc="lower left", fontsize=7, framealpha=0.9))
     return artists
 
 
@@ -206,7 +227,7 @@ def draw_elbow_swing(robot, q_a, q_b, *, ax=None, frames=8, grid=None, cell=None
     artists = []
     for k, s in enumerate(np.linspace(0.0, 1.0, frames)):
         q = q_a + s * (q_b - q_a)
-        alpha = 0.1 + 0.35 * k / max(frames - 1, 1)
+        alpha = 0.06 + 0.2 * k / max(frames - 1, 1)
         artists += draw_robot_top(robot, *q, ax=ax, color="#0072B2", alpha=alpha, ee_color="tab:red")
     s = np.linspace(0.0, 1.0, n_trace)[:, None]
     qs = q_a + s * (q_b - q_a)
@@ -234,6 +255,38 @@ def draw_elbow_swing(robot, q_a, q_b, *, ax=None, frames=8, grid=None, cell=None
     ax.set_xlabel("x0 (m)")
     ax.set_ylabel("y0 (m)")
     artists.append(ax.legend(loc="lower left", fontsize=7))
+    return artists
+
+
+def draw_swing_excursion(robot, q_a, q_b, *, grid, cell, ax=None, n=401):
+    """Along one move (linear in joint space, ``s`` from 0 to 1): how far the end
+    effector is from the centre of its ``cell`` and from the full-reach circle, mm.
+
+    Dashed lines: half the cell's side and half its horizontal diagonal (inside
+    the first the end effector is surely in its cell's column).
+
+    Returns
+    -------
+    list of artists
+    """
+    ax = _axes2d(ax, figsize=(6.0, 3.5))
+    q_a, q_b = np.asarray(q_a, float), np.asarray(q_b, float)
+    s = np.linspace(0.0, 1.0, n)
+    qs = q_a + s[:, None] * (q_b - q_a)
+    ee = robot.fk(qs[:, 0], qs[:, 1], qs[:, 2])
+    c = grid.to_point(*cell)
+    off = 1000 * np.linalg.norm(ee - c, axis=1)
+    gap = 1000 * (robot.a + robot.c - np.hypot(ee[:, 0], ee[:, 1]))
+    artists = []
+    (a,) = ax.plot(s, off, color="#D55E00", lw=2, label="distance from the cell centre")
+    (b,) = ax.plot(s, gap, color="#0072B2", lw=2, ls="--", label="distance to full reach a + c")
+    artists += [a, b]
+    w = 1000 * grid.relation
+    artists.append(ax.axhline(w / 2, color="0.4", ls=":", lw=1, label=f"half a cell ({w / 2:.0f} mm)"))
+    ax.set_xlabel("s along the move")
+    ax.set_ylabel("mm")
+    ax.grid(alpha=0.3)
+    artists.append(ax.legend(loc="center right", fontsize=8))
     return artists
 
 

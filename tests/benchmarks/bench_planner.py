@@ -8,7 +8,11 @@ Prints, as medians of several runs measured in this one process:
    into discretisation, collision masks, fill and backtrack, with the peak
    memory the planning allocates (tracemalloc, which numpy reports to).
 
-Targets: fast >= 300x literal; 2 cm <= 0.05 s; 1 cm <= 0.25 s; peak at 1 cm < 300 MB.
+3. safe mode (``plan(..., safe=True)``) against paper mode on every bundled
+   scene at its own cell size, and the Cobra 600 at 2 cm in safe mode.
+
+Targets: fast >= 300x literal; 2 cm <= 0.05 s; 1 cm <= 0.25 s; peak at 1 cm < 300 MB;
+safe <= 3x paper on the same scene; Cobra 600 at 2 cm in safe mode <= 0.1 s.
 """
 import argparse
 import dataclasses
@@ -17,6 +21,7 @@ import time
 import tracemalloc
 
 from scara_lib import load_robot, load_scene, plan
+from scara_lib.data import DATA_DIR
 from scara_lib.reference_planner import literal_plan
 
 
@@ -61,6 +66,18 @@ def main():
         print(f"{cs * 100:4.0f}cm {str(r.grid.shape):>16} {r.iterations:5d} {total:8.3f}s "
               f"{split['discretisation']:7.3f}s {split['masks']:7.3f}s {split['fill']:7.3f}s "
               f"{split['backtrack']:7.3f}s {peak:8.1f}  <= {target} s" + ("  (< 300 MB)" if cs == 0.01 else ""))
+
+    print()
+    print(f"{'scene':>22} {'paper':>9} {'safe':>9} {'ratio':>6}  target <= 3x")
+    for path in sorted((DATA_DIR / "scenes").glob("*.json")):
+        sc = load_scene(path)
+        rb = load_robot(sc.robot)
+        t_p, _ = median_time(lambda: plan(rb, sc), args.repeat)
+        t_s, _ = median_time(lambda: plan(rb, sc, safe=True), args.repeat)
+        print(f"{sc.name:>22} {t_p * 1e3:7.1f}ms {t_s * 1e3:7.1f}ms {t_s / t_p:5.1f}x")
+    sc = dataclasses.replace(scene, cell_size=0.02, c1=None, c2=None)
+    t_s, _ = median_time(lambda: plan(robot, sc, safe=True), args.repeat)
+    print(f"Cobra 600 at 2 cm, safe mode: {t_s:.3f} s  (target <= 0.1 s)")
 
 
 if __name__ == "__main__":

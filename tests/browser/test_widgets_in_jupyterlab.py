@@ -418,3 +418,41 @@ def test_05_planner_widget_replans(page, lab_server, screenshot_dir):
     jd.type_value(sx, gx)                             # back to the scene's goal
     shows(goals[0])
     _finish(page, screenshot_dir, name)
+
+
+def test_06_real_arm_widget_margin(page, lab_server, screenshot_dir):
+    """The margin slider replans in safe mode; the lines match plans made here."""
+    from scara_lib import load_robot, load_scene, plan
+
+    name = "06_from_grid_to_real_arm.ipynb"
+    scene = load_scene("cobra600_elbow_ring")
+    robot = load_robot(scene.robot)
+
+    def line(mode, r):
+        # formatted here by hand, not with the widget's own function
+        if not r.reached:
+            return f"{mode}: goal not reached: {r.reason}"
+        return (f"{mode}: reached in {r.iterations} iterations, {r.switches} elbow "
+                f"{'switch' if r.switches == 1 else 'switches'}; clearance {1000 * r.clearance:+.1f} mm; "
+                f"{r.motion.describe()}")
+
+    paper = line("paper", plan(robot, scene))
+    want = {m: [paper, line(f"safe (margin {m:.1f} mm)", plan(robot, scene, safe=True, margin=m / 1000))]
+            for m in (0.0, 5.0, 9.5)}
+    assert len({tuple(v) for v in want.values()}) == len(want), want     # each margin shows another plan
+
+    _prepare(page, lab_server, name)
+    cell = jd.cell_with_source(page, "real_arm_widget(cobra, ring")
+    sm = jd.slider(cell, "margin (mm)")
+
+    def shows(m):
+        def check():
+            text = jd.output_text(cell)
+            return text.splitlines() == want[m] and jd.output_images(cell) == 1, text
+        jd.wait_until(check, f"the lines {want[m]}")
+
+    shows(0.0)
+    for m in (5.0, 9.5):
+        jd.type_value(sm, m)
+        shows(m)
+    _finish(page, screenshot_dir, name)

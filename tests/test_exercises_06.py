@@ -1,0 +1,83 @@
+"""The checkers of notebook 06 pass the right solutions and name the failing case of wrong ones."""
+import dataclasses
+import math
+
+import pytest
+
+from scara_lib import load_scene
+from scara_lib.collision.motion import verify_motion
+from scara_lib.exercises import check_colliding_scene, check_inflated_radius, check_move_is_safe
+
+
+# ------------------------------------------------------------------ the notebook's solutions
+def inflated_radius(radius, cell_size, dz):
+    return radius + 0.5 * math.sqrt(2 * cell_size ** 2 + dz ** 2)
+
+
+def move_is_safe(robot, scene, q_a, q_b, margin):
+    return bool(verify_motion(robot, scene, [q_a, q_b]).clearance >= margin)
+
+
+def move_is_safe_sampled(robot, scene, q_a, q_b, margin):
+    """The student's own sampling: the sampled minimum, 0.2 mm apart."""
+    import numpy as np
+    from scara_lib.collision.clearance import configuration_clearance, as_box_arrays
+    from scara_lib.collision.motion import samples_needed
+    n = int(samples_needed(robot, q_a, q_b, 2e-4))
+    s = np.linspace(0, 1, n + 1)[:, None]
+    q = np.asarray(q_a) + s * (np.asarray(q_b) - np.asarray(q_a))
+    c = configuration_clearance(robot, as_box_arrays(scene), q[:, 0], q[:, 1], q[:, 2]).clearance
+    return bool(c.min() >= margin)
+
+
+def test_right_solutions_pass(capsys):
+    assert check_inflated_radius(inflated_radius).ok
+    assert check_move_is_safe(move_is_safe).ok
+    assert check_move_is_safe(move_is_safe_sampled).ok
+    assert check_colliding_scene(load_scene("fig15_elbow_change")).ok
+    assert check_colliding_scene(dataclasses.replace(load_scene("fig14_path_b"), cell_size=0.02)).ok
+
+
+@pytest.mark.parametrize("wrong, label", [
+    (lambda r, s, dz: r + s / 2, "paper SCARA link 2"),                                   # half a side
+    (lambda r, s, dz: r + 0.5 * math.sqrt(3) * s, "Cobra 600, dz = 21 mm"),              # a cube's diagonal
+    (lambda r, s, dz: r + math.sqrt(2 * s ** 2 + dz ** 2), "paper SCARA link 2"),        # the whole diagonal
+])
+def test_inflated_radius_wrong(wrong, label, capsys):
+    rep = check_inflated_radius(wrong)
+    assert rep.status == "failed" and label in rep.first_failure
+
+
+@pytest.mark.parametrize("wrong, label", [
+    (lambda robot, scene, a, b, m: True, "the paper path's worst move"),
+    # only the two ends: misses what happens between them
+    (lambda robot, scene, a, b, m: bool(verify_motion(robot, scene, [a]).clearance >= m
+                                        and verify_motion(robot, scene, [b]).clearance >= m), "a long sweep of θ1 with both ends clear"),
+    # forgets the margin
+    (lambda robot, scene, a, b, m: bool(verify_motion(robot, scene, [a, b]).clearance >= 0), "case"),
+])
+def test_move_is_safe_wrong(wrong, label, capsys):
+    rep = check_move_is_safe(wrong)
+    assert rep.status == "failed" and label in rep.first_failure
+
+
+def test_move_is_safe_error_is_reported(capsys):
+    def broken(robot, scene, a, b, m):
+        return 1 / 0
+    rep = check_move_is_safe(broken)
+    assert rep.status == "failed" and "ZeroDivisionError" in rep.first_failure
+
+
+@pytest.mark.parametrize("scene, words", [
+    (None, None),
+    (load_scene("fig08_environment"), "clear on the real arm"),
+    (load_scene("unreachable_goal"), "not reached"),
+    ("fig15_elbow_change", "should be a scara_lib Scene"),
+])
+def test_colliding_scene_wrong(scene, words, capsys):
+    rep = check_colliding_scene(scene)
+    assert not rep.ok
+    if words is None:
+        assert rep.status == "not implemented"
+    else:
+        assert words in rep.first_failure
