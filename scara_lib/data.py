@@ -25,7 +25,7 @@ from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
-from .kinematics import Capsule, Scara
+from .kinematics import Capsule, Scara, numeric
 from .resources import data_dir
 
 __all__ = ["DATA_DIR", "Box", "Scene", "load_robot", "load_scene", "data_path", "robot_from_dict",
@@ -213,8 +213,9 @@ def robot_from_dict(obj: dict, where: str = "robot") -> Scara:
     dl = lim.interval("d")
     if dl[0] < 0:
         raise lim.err("d", f"must not be negative (d moves the quill down), got {list(dl)}")
-    if b - e - dl[1] < 0:
-        raise lim.err("d", f"lets the end effector go below the floor: b - e - d_max = {b - e - dl[1]:.4f} m")
+    z_bottom = float(numeric()["z"](dl[1], b, e))          # eq. 8's z at full stroke
+    if z_bottom < 0:
+        raise lim.err("d", f"lets the end effector go below the floor: b - e - d_max = {z_bottom:.4f} m")
     links_f = F.sub("links")
     links = {}
     for name in LINK_NAMES:

@@ -70,8 +70,7 @@ def planner_widget(robot, scene):
         scene the controls describe) and ``.refresh()``.
     """
     R = robot.reach()[1] + 0.15
-    z_lo = robot.b - robot.e - robot.d_limits[1]
-    z_hi = robot.b - robot.e - robot.d_limits[0]
+    z_lo, z_hi = (float(robot.z_of_d(d)) for d in (robot.d_limits[1], robot.d_limits[0]))
     gx, gy, gz = scene.goal
 
     def fs(desc, value, lo, hi, step):
