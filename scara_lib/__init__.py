@@ -20,6 +20,7 @@ Flood Fill Algorithm*, one module per idea:
 
 Angles are radians everywhere in the API.
 """
+from ._checks import InputError
 from .kinematics import Capsule, Elbow, IKReason, Scara, solution_of
 from .data import Box, Scene, load_robot, load_scene
 

@@ -18,6 +18,7 @@ Examples
 """
 from __future__ import annotations
 
+import difflib
 import json
 import math
 from dataclasses import dataclass
@@ -25,29 +26,27 @@ from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
+from . import _checks
 from .kinematics import Capsule, Scara, numeric
 from .resources import data_dir
 
 __all__ = ["DATA_DIR", "Box", "Scene", "load_robot", "load_scene", "data_path", "robot_from_dict",
-           "scene_from_dict"]
+           "scene_from_dict", "as_boxes", "read_json"]
 
 #: the data folder: the checkout's ``data/``, or ``scara_lib/_data`` in a wheel install
 #: (located by :func:`scara_lib.resources.data_dir`)
 DATA_DIR = data_dir()
 
 LINK_NAMES = ("base", "link1", "link2", "link3")
-LINK_FRAMES = {"base": 0, "link1": 1, "link2": 2, "link3": 3}
+LINK_FRAMES = _checks.FrozenMap({"base": 0, "link1": 1, "link2": 2, "link3": 3})
+#: the fields a robot file / a scene file may have (anything else is an error)
+ROBOT_KEYS = ("name", "description", "source", "a", "b", "c", "e", "limits", "links")
+SCENE_KEYS = ("name", "description", "robot", "obstacles", "cell_size", "start", "goal", "workspace")
 
 
 # ---------------------------------------------------------------- scene objects
 def _vec3(v, what: str) -> tuple[float, float, float]:
-    try:
-        t = tuple(float(x) for x in v)
-    except (TypeError, ValueError):
-        raise ValueError(f"{what} must be three numbers, got {v!r}") from None
-    if len(t) != 3 or not all(math.isfinite(x) for x in t):
-        raise ValueError(f"{what} must be three finite numbers, got {v!r}")
-    return t
+    return _checks.vector(v, what, 3)
 
 
 @dataclass(frozen=True)
@@ -59,9 +58,20 @@ class Box:
     name: str = ""
 
     def __post_init__(self):
+        if not isinstance(self.name, str):
+            raise _checks.InputError(f"Box.name must be a string, got {_checks.show(self.name)}")
         lo, hi = _vec3(self.lo, "Box.lo"), _vec3(self.hi, "Box.hi")
-        if any(l > h for l, h in zip(lo, hi)):
-            raise ValueError(f"Box {self.name!r}: lo {lo} must not exceed hi {hi} on any axis")
+        label = f"Box {self.name!r}" if self.name else "Box"
+        for k in range(3):
+            if lo[k] > hi[k]:
+                raise ValueError(f"{label}: lo {lo} must not exceed hi {hi} on any axis "
+                                 f"(axis {'xyz'[k]}: {lo[k]} > {hi[k]})")
+            # a flat box would be an obstacle for the exact clearance but no cell for
+            # voxelize (which needs a positive-volume overlap): refuse it, so that
+            # every part of the library sees the same obstacles
+            if lo[k] == hi[k]:
+                raise ValueError(f"{label}: zero thickness along {'xyz'[k]} (lo = hi = {lo[k]}); "
+                                 "a box needs a positive volume")
         object.__setattr__(self, "lo", lo)
         object.__setattr__(self, "hi", hi)
 
@@ -103,35 +113,59 @@ class Scene:
     description: str = ""
 
     def __post_init__(self):
-        obstacles = tuple(self.obstacles)
-        for i, o in enumerate(obstacles):
-            if not isinstance(o, Box):
-                raise ValueError(f"Scene.obstacles[{i}] must be a Box, got {type(o).__name__}")
-        object.__setattr__(self, "obstacles", obstacles)
-        object.__setattr__(self, "start", _vec3(self.start, "Scene.start"))
-        object.__setattr__(self, "goal", _vec3(self.goal, "Scene.goal"))
-        try:
-            cs = float(self.cell_size)
-        except (TypeError, ValueError):
-            raise ValueError(f"Scene.cell_size must be a number, got {self.cell_size!r}") from None
-        if not (cs > 0 and math.isfinite(cs)):
-            raise ValueError(f"Scene.cell_size must be positive, got {self.cell_size!r}")
-        object.__setattr__(self, "cell_size", cs)
+        if not isinstance(self.robot, str) or not self.robot:
+            raise _checks.InputError(f"Scene.robot must be the name of a robot file, got {_checks.show(self.robot)}")
+        object.__setattr__(self, "obstacles", as_boxes(self.obstacles, "Scene.obstacles"))
+        object.__setattr__(self, "start", _checks.vector(self.start, "Scene.start", 3,
+                                                         what="numbers (θ1, θ2 in radians, d in metres)"))
+        object.__setattr__(self, "goal", _checks.vector(self.goal, "Scene.goal", 3,
+                                                        what="numbers (x, y, z in metres)"))
+        object.__setattr__(self, "cell_size", _checks.real(self.cell_size, "Scene.cell_size", positive=True,
+                                                           unit="metres"))
         for k in ("c1", "c2"):
             v = getattr(self, k)
             if v is not None:
-                if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
-                    raise ValueError(f"Scene.{k} must be a positive number or None, got {v!r}")
-                object.__setattr__(self, k, float(v))
+                object.__setattr__(self, k, _checks.real(v, f"Scene.{k}", positive=True,
+                                                         unit="metres, or None"))
+        for k in ("name", "description"):
+            if not isinstance(getattr(self, k), str):
+                raise _checks.InputError(f"Scene.{k} must be a string, got {_checks.show(getattr(self, k))}")
 
     def load_robot(self) -> Scara:
         """The robot this scene names."""
         return load_robot(self.robot)
 
 
+def as_boxes(boxes, name: str = "obstacles") -> tuple[Box, ...]:
+    """``boxes`` as a tuple of :class:`Box`, or an error that names ``name``.
+
+    Accepts a :class:`Scene` (its obstacles) or any sequence of boxes; ``()``
+    means no obstacles.  ``None``, dicts and tuples of numbers are refused with
+    a hint, never an ``AttributeError`` later.
+    """
+    if isinstance(boxes, Scene):
+        return boxes.obstacles
+    if boxes is None or isinstance(boxes, (str, bytes, dict, Box)) or _checks.is_real(boxes):
+        hint = " (use () for no obstacles)" if boxes is None else ""
+        raise _checks.InputError(f"{name} must be a sequence of Box{hint}, got {_checks.show(boxes)}")
+    try:
+        items = tuple(boxes)
+    except TypeError:
+        raise _checks.InputError(f"{name} must be a sequence of Box, got {_checks.show(boxes)}") from None
+    for i, b in enumerate(items):
+        if not isinstance(b, Box):
+            raise _checks.InputError(f"{name}[{i}] must be a Box, got a {type(b).__name__} ({_checks.show(b)}); "
+                            "build one with Box(lo=(x, y, z), hi=(x, y, z))")
+    return items
+
+
 # ---------------------------------------------------------------- loading
 def data_path(name_or_path, kind: str) -> Path:
     """Resolve a bare name (``"cobra600"``) to ``data/<kind>/<name>.json``; paths pass through."""
+    if not isinstance(name_or_path, (str, Path)) or not str(name_or_path).strip():
+        raise _checks.InputError(f"a {kind[:-1]} is given by a name such as "
+                                 f"{'cobra600' if kind == 'robots' else 'fig08_environment'!r} or a path "
+                                 f"to a .json file, got {_checks.show(name_or_path)}")
     p = Path(name_or_path)
     if p.suffix == "" and len(p.parts) == 1:
         p = DATA_DIR / kind / f"{p.name}.json"
@@ -141,14 +175,70 @@ def data_path(name_or_path, kind: str) -> Path:
     return p
 
 
-def _read_json(path: Path) -> dict:
+class _Duplicate(ValueError):
+    pass
+
+
+def _pairs(pairs):
+    obj = {}
+    for k, v in pairs:
+        if k in obj:
+            raise _Duplicate(f"duplicate key {k!r} (a key may appear only once in an object)")
+        obj[k] = v
+    return obj
+
+
+def _parse_float(text: str) -> float:
+    v = float(text)
+    if not math.isfinite(v):
+        raise _Duplicate(f"number {text[:40]}{'...' if len(text) > 40 else ''} is too large for a float")
+    return v
+
+
+def _parse_int(text: str) -> int:
+    # a 400-digit literal would overflow float() later, far from the file's name
+    if len(text.lstrip("-")) > 300:
+        raise _Duplicate(f"integer {text[:40]}... ({len(text)} digits) is too large")
+    return int(text)
+
+
+def _parse_constant(text: str):
+    raise _Duplicate(f"{text} is not a number a data file may hold")
+
+
+def read_json(path) -> dict:
+    """The JSON object in ``path``; every kind of malformed file is a ``ValueError`` naming it.
+
+    Refused: unreadable files, invalid UTF-8, invalid JSON, duplicate keys,
+    numbers too large for a float, ``NaN`` / ``Infinity``, nesting deeper than
+    Python can follow, and a top level that is not an object.  The file is only read.
+    """
+    path = Path(path)
     try:
-        obj = json.loads(path.read_text(encoding="utf-8"))
+        raw = path.read_bytes()
+    except OSError as exc:
+        raise ValueError(f"{path}: cannot be read ({exc.strerror or exc})") from None
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise ValueError(f"{path}: not UTF-8 text (byte {raw[exc.start]:#04x} at position {exc.start})") from None
+    try:
+        obj = json.loads(text, object_pairs_hook=_pairs, parse_float=_parse_float, parse_int=_parse_int,
+                         parse_constant=_parse_constant)
     except json.JSONDecodeError as exc:
         raise ValueError(f"{path}: not valid JSON ({exc})") from None
+    except _Duplicate as exc:
+        raise ValueError(f"{path}: {exc}") from None
+    except RecursionError:
+        raise ValueError(f"{path}: nested too deeply to be a data file") from None
+    except ValueError as exc:  # e.g. int() digit limits
+        raise ValueError(f"{path}: not a valid data file ({exc})") from None
     if not isinstance(obj, dict):
         raise ValueError(f"{path}: top level must be a JSON object")
     return obj
+
+
+_read_json = read_json
 
 
 class _Fields:
@@ -159,6 +249,15 @@ class _Fields:
 
     def err(self, field_name: str, msg: str) -> ValueError:
         return ValueError(f"{self.where}: field '{self.prefix}{field_name}' {msg}")
+
+    def only(self, allowed) -> None:
+        """Unknown keys are errors (a misspelt optional key would be ignored silently)."""
+        for key in self.obj:
+            if key not in allowed:
+                close = difflib.get_close_matches(str(key), list(allowed), n=1)
+                hint = f" (did you mean '{close[0]}'?)" if close else ""
+                raise ValueError(f"{self.where}: unknown field '{self.prefix}{key}'{hint}; "
+                                 f"allowed here: {sorted(allowed)}")
 
     def get(self, key: str, default: Any = ...):
         if key not in self.obj:
@@ -171,8 +270,14 @@ class _Fields:
         v = self.get(key, default)
         if v is None and default is None:
             return None
-        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-            raise self.err(key, f"must be a number, got {v!r}")
+        if isinstance(v, bool) or not isinstance(v, (int, float)):
+            raise self.err(key, f"must be a number, got {_checks.show(v)}")
+        try:
+            v = float(v)
+        except OverflowError:
+            raise self.err(key, "is too large for a float") from None
+        if not math.isfinite(v):
+            raise self.err(key, f"must be a finite number, got {v!r}")
         if positive and not v > 0:
             raise self.err(key, f"must be positive, got {v!r}")
         if nonneg and v < 0:
@@ -181,11 +286,20 @@ class _Fields:
 
     def vector(self, key: str, n: int):
         v = self.get(key)
-        if (not isinstance(v, list) or len(v) != n
-                or any(isinstance(x, bool) or not isinstance(x, (int, float)) or not math.isfinite(x)
-                       for x in v)):
-            raise self.err(key, f"must be a list of {n} numbers, got {v!r}")
-        return tuple(float(x) for x in v)
+        if not isinstance(v, list) or len(v) != n:
+            raise self.err(key, f"must be a list of {n} numbers, got {_checks.show(v)}")
+        out = []
+        for x in v:
+            if isinstance(x, bool) or not isinstance(x, (int, float)):
+                raise self.err(key, f"must be a list of {n} numbers, got {_checks.show(v)}")
+            try:
+                x = float(x)
+            except OverflowError:
+                raise self.err(key, "holds a number too large for a float") from None
+            if not math.isfinite(x):
+                raise self.err(key, f"must be a list of {n} finite numbers, got {_checks.show(v)}")
+            out.append(x)
+        return tuple(out)
 
     def interval(self, key: str, *, bound=None):
         lo, hi = self.vector(key, 2)
@@ -194,6 +308,12 @@ class _Fields:
         if bound is not None and (lo < -bound or hi > bound):
             raise self.err(key, f"must lie within [-{bound}, {bound}], got {[lo, hi]}")
         return lo, hi
+
+    def text(self, key: str, default: Any = ...) -> str:
+        v = self.get(key, default)
+        if not isinstance(v, str):
+            raise self.err(key, f"must be a string, got {_checks.show(v)}")
+        return v
 
     def sub(self, key: str) -> "_Fields":
         v = self.get(key)
@@ -204,10 +324,14 @@ class _Fields:
 
 def robot_from_dict(obj: dict, where: str = "robot") -> Scara:
     """Build a :class:`Scara` from the JSON object of a robot file (see ``data/README.md``)."""
+    if not isinstance(obj, dict):
+        raise ValueError(f"{where}: a robot must be a JSON object, got {type(obj).__name__}")
     F = _Fields(obj, where)
+    F.only(ROBOT_KEYS)
     a, b, c = (F.number(k, positive=True) for k in ("a", "b", "c"))
     e = F.number("e", nonneg=True)
     lim = F.sub("limits")
+    lim.only(("theta1_deg", "theta2_deg", "d"))
     t1 = tuple(math.radians(v) for v in lim.interval("theta1_deg", bound=180))
     t2 = tuple(math.radians(v) for v in lim.interval("theta2_deg", bound=180))
     dl = lim.interval("d")
@@ -220,6 +344,7 @@ def robot_from_dict(obj: dict, where: str = "robot") -> Scara:
     links = {}
     for name in LINK_NAMES:
         L = links_f.sub(name)
+        L.only(("p0", "p1", "radius"))
         links[name] = Capsule(p0=L.vector("p0", 3), p1=L.vector("p1", 3),
                               radius=L.number("radius", positive=True),
                               frame=LINK_FRAMES[name])
@@ -233,11 +358,10 @@ def robot_from_dict(obj: dict, where: str = "robot") -> Scara:
     extra = sorted(set(links_f.obj) - set(LINK_NAMES))
     if extra:
         raise F.err("links", f"has unknown links {extra}; expected {list(LINK_NAMES)}")
-    name = F.get("name", "scara")
-    if not isinstance(name, str):
-        raise F.err("name", "must be a string")
+    name = F.text("name", "scara")
+    F.text("description", "")
     return Scara(a=a, b=b, c=c, e=e, theta1_limits=t1, theta2_limits=t2, d_limits=dl,
-                 links=links, name=name, source=str(F.get("source", "")))
+                 links=links, name=name, source=F.text("source", ""))
 
 
 @lru_cache(maxsize=32)
@@ -261,10 +385,13 @@ def load_robot(name_or_path) -> Scara:
 def scene_from_dict(obj: dict, where: str = "scene", robot: Scara | None = None) -> Scene:
     """Build a :class:`Scene` from the JSON object of a scene file; checks the
     start configuration against ``robot``'s joint limits when given."""
+    if not isinstance(obj, dict):
+        raise ValueError(f"{where}: a scene must be a JSON object, got {type(obj).__name__}")
     F = _Fields(obj, where)
+    F.only(SCENE_KEYS)
     robot_name = F.get("robot")
-    if not isinstance(robot_name, str):
-        raise F.err("robot", f"must be a robot file name, got {robot_name!r}")
+    if not isinstance(robot_name, str) or not robot_name:
+        raise F.err("robot", f"must be a robot file name, got {_checks.show(robot_name)}")
     obstacles = []
     obs = F.get("obstacles")
     if not isinstance(obs, list):
@@ -273,13 +400,17 @@ def scene_from_dict(obj: dict, where: str = "scene", robot: Scara | None = None)
         if not isinstance(o, dict):
             raise F.err(f"obstacles[{i}]", "must be an object with 'lo' and 'hi'")
         O = _Fields(o, where, f"obstacles[{i}].")
+        O.only(("lo", "hi", "name"))
         lo, hi = O.vector("lo", 3), O.vector("hi", 3)
         for k in range(3):
             if lo[k] > hi[k]:
                 raise O.err("lo", f"exceeds hi on axis {'xyz'[k]}: {lo[k]} > {hi[k]}")
-        obstacles.append(Box(lo, hi, name=str(o.get("name", f"box{i}"))))
+            if lo[k] == hi[k]:
+                raise O.err("hi", f"equals lo on axis {'xyz'[k]} ({lo[k]}): a box needs a positive volume")
+        obstacles.append(Box(lo, hi, name=O.text("name", f"box{i}")))
     cell = F.number("cell_size", positive=True)
     st = F.sub("start")
+    st.only(("theta1_deg", "theta2_deg", "d"))
     start = (math.radians(st.number("theta1_deg")),
              math.radians(st.number("theta2_deg")),
              st.number("d"))
@@ -290,6 +421,7 @@ def scene_from_dict(obj: dict, where: str = "scene", robot: Scara | None = None)
         if not isinstance(ws, dict):
             raise F.err("workspace", "must be an object with c1 and c2")
         W = F.sub("workspace")
+        W.only(("c1", "c2"))
         c1, c2 = W.number("c1", positive=True), W.number("c2", positive=True)
     if robot is not None:
         names = ("theta1_deg", "theta2_deg", "d")
@@ -300,8 +432,8 @@ def scene_from_dict(obj: dict, where: str = "scene", robot: Scara | None = None)
                 val = math.degrees(v) if k < 2 else v
                 raise st.err(names[k], f"= {val:g} is outside the joint limits {shown} of robot {robot.name!r}")
     return Scene(robot=robot_name, obstacles=tuple(obstacles), cell_size=cell, start=start, goal=goal,
-                 c1=c1, c2=c2, name=str(F.get("name", Path(where).stem)),
-                 description=str(F.get("description", "")))
+                 c1=c1, c2=c2, name=F.text("name", Path(where).stem),
+                 description=F.text("description", ""))
 
 
 def load_scene(name_or_path) -> Scene:

@@ -128,11 +128,19 @@ def main(argv=None) -> int:
     if args.prefixes:
         paths = [p for p in paths if any(p.name.startswith(x) for x in args.prefixes)]
     if not paths:
-        print("no notebooks matched", file=sys.stderr)
-        return 1
+        print(f"execute_notebooks: error: no notebook in {NOTEBOOKS} starts with {' or '.join(args.prefixes)}",
+              file=sys.stderr)
+        return 2
     for p in paths:
         print(f"executing {p.name} ...", flush=True)
-        execute(p)
+        try:
+            execute(p)          # writes the notebook only when every cell ran
+        except Exception as exc:  # noqa: BLE001 - one readable line per failure, no traceback
+            lines = [ln for ln in str(exc).splitlines() if ln.strip()]
+            last = lines[-1] if lines else type(exc).__name__
+            print(f"execute_notebooks: error: {p.name}: {type(exc).__name__}: {last[:300]} "
+                  "(the notebook was left unchanged)", file=sys.stderr)
+            return 2
     return 0
 
 

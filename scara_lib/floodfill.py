@@ -38,6 +38,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from . import _checks
+
 __all__ = ["FREE", "OBSTACLE", "ROBOT", "DESTINATION", "FloodFillResult", "WallMaze",
            "flood_fill", "wall_flood_fill", "neighbour_offsets", "markable_mask"]
 
@@ -187,11 +189,25 @@ def markable_mask(world: np.ndarray, footprint: np.ndarray) -> np.ndarray:
     array([[1, 0, 0],
            [1, 1, 0]])
     """
-    return ~_shifted_any(np.asarray(world) == OBSTACLE, np.asarray(footprint), True)
+    world = _check_world(world)
+    try:
+        fp = None if footprint is None or isinstance(footprint, (str, bytes, dict)) else np.asarray(footprint)
+    except (TypeError, ValueError):
+        fp = None
+    if fp is None or fp.ndim != 2 or fp.shape[1] != world.ndim or fp.shape[0] == 0 or fp.dtype.kind not in "iu":
+        raise _checks.InputError(f"footprint must be an integer array of shape (m, {world.ndim}) (offsets "
+                                 f"from the reference cell), got {_checks.show(footprint)}")
+    return ~_shifted_any(world == OBSTACLE, fp, True)
 
 
 def _check_world(world) -> np.ndarray:
-    arr = np.asarray(world)
+    if world is None or isinstance(world, (str, bytes, dict)):
+        raise _checks.InputError(f"world must be an integer array (the paper's matrix), got {_checks.show(world)}")
+    try:
+        arr = np.asarray(world)
+    except (ValueError, TypeError):
+        raise _checks.InputError("world must be a rectangular integer array: its rows have different "
+                                 "lengths (ragged)") from None
     if arr.dtype == bool or not np.issubdtype(arr.dtype, np.integer):
         raise ValueError(f"world must be an integer array, got dtype {arr.dtype}")
     if arr.ndim == 0 or arr.size == 0:
@@ -224,12 +240,14 @@ def _check_max_iterations(max_iterations):
 
 
 def _as_cell(cell, shape, what: str) -> tuple:
+    if cell is None or isinstance(cell, (str, bytes, dict, set)) or _checks.is_real(cell):
+        raise _checks.InputError(f"{what} must be a sequence of {len(shape)} integers, got {_checks.show(cell)}")
     try:
-        t = tuple(int(c) for c in cell)
-        if any(int(c) != c for c in cell):
-            raise TypeError
+        items = list(cell)
+        t = tuple(_checks.integer(c, what) for c in items)
     except (TypeError, ValueError):
-        raise ValueError(f"{what} must be a sequence of {len(shape)} integers, got {cell!r}") from None
+        raise _checks.InputError(f"{what} must be a sequence of {len(shape)} integers, "
+                                 f"got {_checks.show(cell)}") from None
     if len(t) != len(shape):
         raise ValueError(f"{what} {t} must have {len(shape)} coordinates")
     if not all(0 <= c < n for c, n in zip(t, shape)):
@@ -483,10 +501,13 @@ class WallMaze:
 def _check_walls(walls, expected, what):
     if walls is None:
         return np.zeros(expected, dtype=bool)
-    w = np.asarray(walls)
+    try:
+        w = np.asarray(walls)
+    except (TypeError, ValueError):
+        raise _checks.InputError(f"{what} must be a boolean array of shape {expected} (its rows differ in length)") from None
     if w.shape != expected:
         raise ValueError(f"{what} must have shape {expected}, got {w.shape}")
-    if w.dtype != bool and not np.isin(w, (0, 1)).all():
+    if w.dtype != bool and (w.dtype.kind not in "iuf" or not np.isin(w, (0, 1)).all()):
         raise ValueError(f"{what} must be boolean (or 0/1)")
     return w.astype(bool)
 
@@ -526,17 +547,24 @@ def wall_flood_fill(shape, start, goal, *, walls_h=None, walls_v=None,
     (3, [[0, 0], [1, 0], [1, 1], [0, 1]])
     """
     try:
-        shape = tuple(int(n) for n in shape)
+        if isinstance(shape, (str, bytes)):
+            raise TypeError
+        shape = tuple(_checks.integer(n, "shape") for n in shape)
     except (TypeError, ValueError):
-        raise ValueError(f"shape must be (rows, columns), got {shape!r}") from None
+        raise _checks.InputError(f"shape must be (rows, columns), two whole numbers, got {_checks.show(shape)}") from None
     if len(shape) != 2 or min(shape) < 1:
         raise ValueError(f"shape must be (rows, columns) with both >= 1, got {shape}")
     R, C = shape
     start = _as_cell(start, shape, "start")
-    g = np.asarray(goal)
+    try:
+        if goal is None or isinstance(goal, (str, bytes, dict)):
+            raise TypeError
+        g = np.asarray(goal)
+    except (TypeError, ValueError):
+        g = np.zeros((0, 0))
     g = g.reshape(1, -1) if g.ndim == 1 else g
-    if g.ndim != 2 or g.shape[1] != 2 or len(g) == 0:
-        raise ValueError(f"goal must be a cell (r, c) or an array of cells, got {goal!r}")
+    if g.ndim != 2 or g.shape[1] != 2 or len(g) == 0 or g.dtype.kind not in "iuf":
+        raise _checks.InputError(f"goal must be a cell (r, c) or an array of cells, got {_checks.show(goal)}")
     goal_cells = [_as_cell(c, shape, "goal") for c in g.tolist()]
     wh = _check_walls(walls_h, (R - 1, C), "walls_h")
     wv = _check_walls(walls_v, (R, C - 1), "walls_v")

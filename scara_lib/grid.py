@@ -41,16 +41,23 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .data import Scene
+from . import _checks
+from .data import Scene, as_boxes
 from .kinematics import Elbow, Scara, numeric
 
-__all__ = ["WorkspaceGrid", "Workspace", "discretize", "robot_extent", "DEFAULT_MEMORY_LIMIT", "BYTES_PER_CELL"]
+__all__ = ["WorkspaceGrid", "Workspace", "discretize", "robot_extent", "DEFAULT_MEMORY_LIMIT", "BYTES_PER_CELL",
+           "SAFE_BYTES_PER_CELL", "MAX_CELLS"]
 
 #: default limit on the memory a plan may allocate (bytes)
 DEFAULT_MEMORY_LIMIT = 2 * 1024**3
-#: bytes the planner needs per cell (two int32 value matrices, distances,
-#: two boolean masks, obstacle counts and working space), an upper estimate
-BYTES_PER_CELL = 48
+#: bytes a paper-mode plan needs per cell (two int32 value matrices, distances,
+#: two boolean masks, the quill's prefix sums and their temporaries): an upper
+#: estimate of the peak measured with tracemalloc (46-64 B at 1-3 cm cells)
+BYTES_PER_CELL = 72
+#: the same for ``plan(safe=True)`` (swept-motion masks of every move too; measured 116-120 B)
+SAFE_BYTES_PER_CELL = 144
+#: no grid may have more cells than this, whatever the memory limit (indices stay int32-safe)
+MAX_CELLS = 2**31 - 1
 _EPS = 1e-9
 
 
@@ -120,10 +127,25 @@ class WorkspaceGrid:
     c3: float
     shape: tuple[int, int, int]
 
+    def __post_init__(self):
+        for k in ("relation", "dz"):
+            object.__setattr__(self, k, _checks.real(getattr(self, k), f"WorkspaceGrid.{k}", positive=True,
+                                                     unit="metres"))
+        for k in ("c1", "c2", "c3"):
+            object.__setattr__(self, k, _checks.real(getattr(self, k), f"WorkspaceGrid.{k}", unit="metres"))
+        shape = self.shape
+        if isinstance(shape, (str, bytes)) or not hasattr(shape, "__len__") or len(shape) != 3:
+            raise ValueError(f"WorkspaceGrid.shape must be three cell counts (F, C, H), got {_checks.show(shape)}")
+        shape = tuple(_checks.integer(n, f"WorkspaceGrid.shape[{i}]", positive=True) for i, n in enumerate(shape))
+        if shape[0] * shape[1] * shape[2] > MAX_CELLS:
+            raise ValueError(f"WorkspaceGrid.shape {shape} has more than {MAX_CELLS} cells")
+        object.__setattr__(self, "shape", shape)
+
     # ------------------------------------------------------------ construction
     @classmethod
     def for_robot(cls, robot: Scara, cell_size: float, *, c1=None, c2=None,
-                  memory_limit: int | None = DEFAULT_MEMORY_LIMIT) -> "WorkspaceGrid":
+                  memory_limit: int | None = DEFAULT_MEMORY_LIMIT, bytes_per_cell: float = BYTES_PER_CELL,
+                  extra_bytes: int = 0) -> "WorkspaceGrid":
         """The smallest grid that holds every cell the robot's links can occupy.
 
         Parameters
@@ -137,7 +159,12 @@ class WorkspaceGrid:
             centre.  Given values must be at least that reach.
         memory_limit : int or None
             Bytes the planner may use for this grid; a larger grid raises
-            ``ValueError`` before anything is allocated.
+            ``ValueError`` before anything is allocated.  ``None``: no limit
+            (a grid of more than :data:`MAX_CELLS` cells is still refused).
+        bytes_per_cell, extra_bytes : float, int
+            The memory model checked against ``memory_limit``:
+            ``cells · bytes_per_cell + extra_bytes`` (the planner passes its
+            mode's figure and the working buffers of its chunked loops).
 
         Raises
         ------
@@ -145,19 +172,31 @@ class WorkspaceGrid:
             For a non-positive cell size, offsets that cut off part of the
             links' reach, or a grid over the memory limit.
         """
-        s = float(cell_size)
-        if not (s > 0 and math.isfinite(s)):
-            raise ValueError(f"cell_size must be a positive number of metres, got {cell_size!r}")
+        if not isinstance(robot, Scara):
+            raise _checks.InputError(f"robot must be a Scara (e.g. load_robot('cobra600')), got {_checks.show(robot)}")
+        s = _checks.real(cell_size, "cell_size", positive=True, unit="metres")
+        memory_limit = _checks.memory_limit(memory_limit)
         R, z_lo, z_hi = robot_extent(robot)
+        d0, d1 = robot.d_limits
+        # the cell counts are computed in floats first: a tiny cell or a huge robot must
+        # be refused here, not overflow (or allocate terabytes) further on
+        n_axis = (R + R) / s + 3.0
+        n_stroke_f = (d1 - d0) / s
+        if not (math.isfinite(n_axis) and math.isfinite(n_stroke_f)) or n_axis > MAX_CELLS or \
+                n_stroke_f > MAX_CELLS:
+            raise ValueError(f"cell_size = {s!r} m is too small for a robot of reach {R:.4g} m: "
+                             "the grid would have more cells than can be indexed; use larger cells")
         auto = math.ceil(R / s - _EPS) * s
-        c1 = auto if c1 is None else float(c1)
-        c2 = auto if c2 is None else float(c2)
+        c1 = auto if c1 is None else _checks.real(c1, "c1", positive=True, unit="metres")
+        c2 = auto if c2 is None else _checks.real(c2, "c2", positive=True, unit="metres")
         for k, v in (("c1", c1), ("c2", c2)):
             if v < R - _EPS:
                 raise ValueError(f"workspace offset {k} = {v:.4f} m is smaller than the robot's reach "
                                  f"with its links ({R:.4f} m): the grid would cut the arm off")
-        d0, d1 = robot.d_limits
-        n_stroke = max(1, round((d1 - d0) / s))
+            if (v + R) / s > MAX_CELLS:
+                raise ValueError(f"workspace offset {k} = {v:.4g} m makes the grid too large to index "
+                                 f"at cell_size = {s} m")
+        n_stroke = max(1, round(n_stroke_f))
         dz = (d1 - d0) / n_stroke if d1 > d0 else s
         z_bottom = float(robot.z_of_d(d1))          # end effector at full stroke: a layer centre
         below = math.ceil((z_bottom - min(z_lo, 0.0)) / dz - _EPS)
@@ -166,11 +205,15 @@ class WorkspaceGrid:
         F = math.ceil((c2 + R) / s - _EPS) + 1
         C = math.ceil((c1 + R) / s - _EPS) + 1
         H = below + above + 1
-        need = F * C * H * BYTES_PER_CELL
+        n = F * C * H                                 # Python ints: no overflow
+        need = n * float(bytes_per_cell) + float(extra_bytes)
         if memory_limit is not None and need > memory_limit:
             raise ValueError(f"a grid of {F} x {C} x {H} cells at cell_size = {s} m needs about "
                              f"{need / 2**20:.0f} MiB, over the limit of {memory_limit / 2**20:.0f} MiB; "
                              "use larger cells or raise memory_limit")
+        if n > MAX_CELLS:
+            raise ValueError(f"a grid of {F} x {C} x {H} cells at cell_size = {s} m has more than "
+                             f"{MAX_CELLS} cells; use larger cells")
         return cls(relation=s, dz=float(dz), c1=float(c1), c2=float(c2), c3=float(c3), shape=(F, C, H))
 
     # ------------------------------------------------------------ transforms
@@ -212,7 +255,7 @@ class WorkspaceGrid:
         ValueError
             If an index lies outside the matrix.
         """
-        f, c, h = (np.asarray(v) for v in (f, c, h))
+        f, c, h = (_checks.index_array(v, k) for k, v in (("f", f), ("c", c), ("h", h)))
         self._check_indices(f, c, h)
         return self.e_to_0(self.cell_to_e(f, c, h))
 
@@ -229,7 +272,8 @@ class WorkspaceGrid:
         ValueError
             If a point lies outside the grid (no silent clipping) and ``check``.
         """
-        p0 = np.stack(np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (x, y, z))), axis=-1)
+        p0 = np.stack(np.broadcast_arrays(*(_checks.float_array(v, k, finite=True)
+                                            for k, v in (("x", x), ("y", y), ("z", z)))), axis=-1)
         pe = self.zero_to_e(p0)
         idx = np.rint(pe / np.array([self.relation, self.relation, self.dz])).astype(np.int64)
         if check:
@@ -260,8 +304,11 @@ class WorkspaceGrid:
         return (f >= 0) & (f < F) & (c >= 0) & (c < C) & (h >= 0) & (h < H)
 
     def _check_indices(self, f, c, h):
-        if not np.all(self.contains_index(f, c, h)):
-            raise ValueError(f"cell index outside the matrix of shape {self.shape}")
+        inside = self.contains_index(f, c, h)
+        if not np.all(inside):
+            bad = np.stack(np.broadcast_arrays(f, c, h), axis=-1)[~inside].reshape(-1, 3)[0]
+            raise ValueError(f"cell (f, c, h) = ({bad[0]}, {bad[1]}, {bad[2]}) is outside the matrix "
+                             f"of shape {self.shape}")
 
     def axes_0(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Frame-0 coordinates of the cell centres along each axis.
@@ -285,6 +332,7 @@ class WorkspaceGrid:
         A cell is an obstacle when the box and the cell's volume overlap with
         positive volume (a box that only touches a face does not count).
         """
+        boxes = as_boxes(boxes, "boxes")
         F, C, H = self.shape
         occ = np.zeros(self.shape, dtype=bool)
         y_f, x_c, z_h = self.axes_0()
@@ -345,7 +393,8 @@ class Workspace:
 
 
 def discretize(robot: Scara, scene: Scene, *, goal=None, start=None,
-               memory_limit: int | None = DEFAULT_MEMORY_LIMIT) -> Workspace:
+               memory_limit: int | None = DEFAULT_MEMORY_LIMIT, bytes_per_cell: float = BYTES_PER_CELL,
+               extra_bytes: int = 0) -> Workspace:
     """Put a scene into the matrix (Figs. 9-11): obstacles -1, start -2, goal -3.
 
     Raises
@@ -355,16 +404,18 @@ def discretize(robot: Scara, scene: Scene, *, goal=None, start=None,
         obstacle overlapping the fixed base column, or a grid over the
         memory limit (raised before the grid is allocated).
     """
-    goal = scene.goal if goal is None else tuple(float(v) for v in goal)
-    start = scene.start if start is None else tuple(float(v) for v in start)
-    if len(goal) != 3 or not all(math.isfinite(v) for v in goal):
-        raise ValueError(f"goal must be three finite numbers (x, y, z) in metres, got {goal!r}")
-    if len(start) != 3 or not all(math.isfinite(v) for v in start):
-        raise ValueError(f"start must be three finite numbers (θ1, θ2, d), got {start!r}")
+    if not isinstance(robot, Scara):
+        raise _checks.InputError(f"robot must be a Scara (e.g. load_robot('cobra600')), got {_checks.show(robot)}")
+    if not isinstance(scene, Scene):
+        raise _checks.InputError(f"scene must be a Scene (e.g. load_scene('fig08_environment')), got {_checks.show(scene)}")
+    goal = scene.goal if goal is None else _checks.vector(goal, "goal", 3, what="numbers (x, y, z) in metres")
+    start = scene.start if start is None else _checks.vector(start, "start", 3,
+                                                             what="numbers (θ1, θ2 in radians, d in metres)")
     if not robot.joints_within_limits(*start):
         raise ValueError(f"start configuration (θ1 = {math.degrees(start[0]):.2f}°, "
                          f"θ2 = {math.degrees(start[1]):.2f}°, d = {start[2]:.4f} m) is outside the joint limits")
-    grid = WorkspaceGrid.for_robot(robot, scene.cell_size, c1=scene.c1, c2=scene.c2, memory_limit=memory_limit)
+    grid = WorkspaceGrid.for_robot(robot, scene.cell_size, c1=scene.c1, c2=scene.c2, memory_limit=memory_limit,
+                                   bytes_per_cell=bytes_per_cell, extra_bytes=extra_bytes)
     obstacles = grid.voxelize(scene.obstacles)
     _check_base(robot, grid, scene.obstacles)
     p_start = robot.fk(*start)

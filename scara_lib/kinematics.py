@@ -27,13 +27,18 @@ from typing import Callable, Mapping
 import numpy as np
 import sympy as sp
 
+from . import _checks
+from ._checks import FrozenMap
 from . import symbolic as S
 
-__all__ = ["Elbow", "IKReason", "Capsule", "Scara", "numeric", "lambdify_matrix", "solution_of"]
+__all__ = ["Elbow", "IKReason", "Capsule", "Scara", "FrozenMap", "as_robot", "MAX_LENGTH", "numeric", "lambdify_matrix", "solution_of"]
 
 #: tolerance (radians / metres) for joint limits and reach, so FK(IK(p)) of a
 #: point on a limit is still accepted
 TOL = 1e-9
+#: the largest length a robot parameter may have, metres (no SCARA is a kilometre
+#: long; far larger values would overflow the reach's square root)
+MAX_LENGTH = 1000.0
 
 
 class Elbow(enum.IntEnum):
@@ -195,6 +200,17 @@ def solution_of(theta2) -> np.ndarray:
     return np.where(t < 0, 2, 1).astype(np.int8)
 
 
+def _joints(**values) -> tuple[np.ndarray, ...]:
+    """The arguments as float arrays that broadcast, or an error naming the argument."""
+    arrays = tuple(_checks.float_array(v, k) for k, v in values.items())
+    try:
+        np.broadcast_shapes(*(a.shape for a in arrays))
+    except ValueError:
+        shapes = ", ".join(f"{k} {a.shape}" for k, a in zip(values, arrays))
+        raise ValueError(f"the arguments' shapes do not broadcast together: {shapes}") from None
+    return arrays
+
+
 def _wrap(angle: np.ndarray) -> np.ndarray:
     """Wrap radians to (-π, π]."""
     w = np.mod(angle + np.pi, 2 * np.pi) - np.pi          # [-π, π)
@@ -214,6 +230,16 @@ class Capsule:
     p1: tuple[float, float, float]
     radius: float
     frame: int
+
+    def __post_init__(self):
+        object.__setattr__(self, "p0", _checks.vector(self.p0, "Capsule.p0", 3))
+        object.__setattr__(self, "p1", _checks.vector(self.p1, "Capsule.p1", 3))
+        object.__setattr__(self, "radius", _checks.real(self.radius, "Capsule.radius", positive=True,
+                                                        unit="metres"))
+        frame = _checks.integer(self.frame, "Capsule.frame")
+        if frame not in (0, 1, 2, 3):
+            raise ValueError(f"Capsule.frame must be 0, 1, 2 or 3, got {self.frame!r}")
+        object.__setattr__(self, "frame", frame)
 
     def local_points(self, spacing: float) -> np.ndarray:
         """Points filling the capsule in its own frame, at most ``spacing`` apart.
@@ -252,6 +278,26 @@ def _capsule_points(p0, p1, radius, spacing) -> np.ndarray:
 
 
 # ---------------------------------------------------------------- the robot
+def _limits(value, name: str, *, angle: bool) -> tuple[float, float]:
+    lo, hi = _checks.vector(value, name, 2, what="numbers (lower, upper)")
+    if lo > hi:
+        raise ValueError(f"{name} is reversed: lower {lo} > upper {hi}")
+    if angle and (lo < -np.pi - TOL or hi > np.pi + TOL):
+        raise ValueError(f"{name} must lie within [-π, π] radians, got ({lo}, {hi})")
+    if not angle and lo < 0:
+        raise ValueError(f"{name} must not be negative (d moves the quill down), got ({lo}, {hi})")
+    if not angle and hi > MAX_LENGTH:
+        raise ValueError(f"{name} = ({lo}, {hi}) m is not the stroke of a robot (at most {MAX_LENGTH:g} m)")
+    return lo, hi
+
+
+def as_robot(value, name: str = "robot") -> "Scara":
+    """``value`` if it is a :class:`Scara`, else an error naming ``name``."""
+    if not isinstance(value, Scara):
+        raise _checks.InputError(f"{name} must be a Scara (e.g. load_robot('cobra600')), got {_checks.show(value)}")
+    return value
+
+
 @dataclass(frozen=True)
 class Scara:
     """A SCARA robot with the paper's parameters (eqs. 5-8).
@@ -288,22 +334,50 @@ class Scara:
     name: str = "scara"
     source: str = ""
 
+    def __post_init__(self):
+        # a robot is immutable and valid from birth: the loader caches one object
+        # for every caller, so nothing may change it later (see FrozenMap)
+        for k in ("a", "b", "c"):
+            object.__setattr__(self, k, _checks.real(getattr(self, k), f"Scara.{k}", positive=True,
+                                                     unit="metres"))
+        object.__setattr__(self, "e", _checks.real(self.e, "Scara.e", nonneg=True, unit="metres"))
+        for k in ("a", "b", "c", "e"):
+            if getattr(self, k) > MAX_LENGTH:
+                raise ValueError(f"Scara.{k} = {getattr(self, k):g} m is not the size of a robot "
+                                 f"(at most {MAX_LENGTH:g} m)")
+        object.__setattr__(self, "theta1_limits", _limits(self.theta1_limits, "Scara.theta1_limits", angle=True))
+        object.__setattr__(self, "theta2_limits", _limits(self.theta2_limits, "Scara.theta2_limits", angle=True))
+        object.__setattr__(self, "d_limits", _limits(self.d_limits, "Scara.d_limits", angle=False))
+        if not isinstance(self.links, Mapping):
+            raise _checks.InputError(f"Scara.links must be a mapping name -> Capsule, got {_checks.show(self.links)}")
+        for name, cap in self.links.items():
+            if not isinstance(name, str) or not isinstance(cap, Capsule):
+                raise _checks.InputError(f"Scara.links must map names to Capsule objects, got {name!r}: "
+                                f"{_checks.show(cap)}")
+        object.__setattr__(self, "links", FrozenMap(self.links))
+        for k in ("name", "source"):
+            if not isinstance(getattr(self, k), str):
+                raise _checks.InputError(f"Scara.{k} must be a string, got {_checks.show(getattr(self, k))}")
+
     # -- transforms (eqs. 5-7) ---------------------------------------------
     def T1(self, theta1) -> np.ndarray:
         """Eq. (5), shape (..., 4, 4)."""
-        return numeric()["T1"](theta1)
+        return numeric()["T1"](_checks.float_array(theta1, "theta1"))
 
     def T2(self, theta1, theta2) -> np.ndarray:
         """Eq. (6), shape (..., 4, 4)."""
+        theta1, theta2 = _joints(theta1=theta1, theta2=theta2)
         return numeric()["T2"](theta1, theta2, self.a, self.b)
 
     def T3(self, theta1, theta2, d) -> np.ndarray:
         """Eq. (7), shape (..., 4, 4)."""
+        theta1, theta2, d = _joints(theta1=theta1, theta2=theta2, d=d)
         return numeric()["T3"](theta1, theta2, d, self.a, self.b, self.c, self.e)
 
     def frame(self, k: int, theta1, theta2, d) -> np.ndarray:
         """The transform of frame ``k`` (0: identity, 1: T1, 2: T2, 3: T3), (..., 4, 4)."""
-        shape = np.broadcast_shapes(np.shape(theta1), np.shape(theta2), np.shape(d))
+        theta1, theta2, d = _joints(theta1=theta1, theta2=theta2, d=d)
+        shape = np.broadcast_shapes(theta1.shape, theta2.shape, d.shape)
         if k == 0:
             return np.broadcast_to(np.eye(4), shape + (4, 4))
         if k == 1:
@@ -329,6 +403,7 @@ class Scara:
             ``x = a cos θ1 + c cos(θ1 + θ2)``, ``y = a sin θ1 + c sin(θ1 + θ2)``,
             ``z = b - e - d``.
         """
+        theta1, theta2, d = _joints(theta1=theta1, theta2=theta2, d=d)
         return numeric()["fk"](theta1, theta2, d, self.a, self.b, self.c, self.e)[..., :3, 0]
 
     # -- inverse kinematics (eq. 23) -------------------------------------------
@@ -357,7 +432,8 @@ class Scara:
         At θ2 = 0 or π the two solutions coincide (and are both solution 1).
         """
         f = numeric()
-        x, y, z = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (x, y, z)))
+        x, y, z = _joints(x=x, y=y, z=z)
+        x, y, z = np.broadcast_arrays(x, y, z)
         D = f["cos_theta2"](x, y, self.a, self.c)
         reach = (D >= -1 - TOL) & (D <= 1 + TOL) & np.isfinite(D)
         Dc = np.where(reach, np.clip(D, -1.0, 1.0), np.nan)
@@ -438,11 +514,11 @@ class Scara:
 
     def z_of_d(self, d) -> np.ndarray:
         """Height of the end effector in frame 0 for a quill stroke ``d`` (eq. 8: ``z = b - e - d``), metres."""
-        return np.asarray(numeric()["z"](np.asarray(d, dtype=float), self.b, self.e), dtype=float)
+        return np.asarray(numeric()["z"](_checks.float_array(d, "d"), self.b, self.e), dtype=float)
 
     def d_of_z(self, z) -> np.ndarray:
         """The quill stroke that puts the end effector at height ``z`` (eq. 23: ``d = b - e - z``), metres."""
-        return np.asarray(numeric()["d"](np.asarray(z, dtype=float), self.b, self.e), dtype=float)
+        return np.asarray(numeric()["d"](_checks.float_array(z, "z"), self.b, self.e), dtype=float)
 
     def joint2_origin(self) -> np.ndarray:
         """Frame 2's origin (the joint-2 axis at link height) with θ1 = 0, (3,), metres: ``(a, 0, b)`` of eq. (6)."""

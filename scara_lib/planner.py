@@ -33,16 +33,18 @@ from types import MappingProxyType
 
 import numpy as np
 
+from . import _checks
 from .collision import ColumnIK, collision_masks, column_ik
+from .collision.cells import DEFAULT_CHUNK, MIN_CHUNK, PAIR_BYTES
 from .collision.motion import MotionCheck, verify_motion
 from .collision.swept import safe_masks
 from .data import Scene
-from .grid import DEFAULT_MEMORY_LIMIT, Workspace, WorkspaceGrid, discretize
+from .grid import BYTES_PER_CELL, DEFAULT_MEMORY_LIMIT, SAFE_BYTES_PER_CELL, Workspace, WorkspaceGrid, discretize
 from .kinematics import Elbow, IKReason, Scara
 
 __all__ = ["crossover_mask", "PlanResult", "plan", "joint_trajectory", "dual_fill", "backtrack", "MOVES"]
 #: the six face moves (Step 3: one component along one axis)
-MOVES = np.array([[1, 0, 0], [-1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1], [0, 0, -1]])
+MOVES = _checks.frozen_array([[1, 0, 0], [-1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1], [0, 0, -1]])
 
 
 # ---------------------------------------------------------------- the crossover band
@@ -347,7 +349,7 @@ class PlanResult:
 
 def plan(robot: Scara, scene: Scene, *, goal=None, start=None, crossover_deg: float = 10.0,
          safe: bool = False, margin: float = 0.0, tolerance: float = 5e-4,
-         memory_limit: int | None = DEFAULT_MEMORY_LIMIT) -> PlanResult:
+         memory_limit: int | None = DEFAULT_MEMORY_LIMIT, allow_robot_mismatch: bool = False) -> PlanResult:
     """Plan the end effector from the start configuration to the goal (Steps 1-7).
 
     Parameters
@@ -373,7 +375,13 @@ def plan(robot: Scara, scene: Scene, *, goal=None, start=None, crossover_deg: fl
         Largest displacement of a link point between two samples of a motion
         (safe masks and :func:`~scara_lib.collision.verify_motion`), metres.
     memory_limit : int or None
-        Bytes the grid may need; a larger grid raises before allocation.
+        Bytes the plan may need (its arrays and the working buffers of its
+        chunked loops, see :data:`scara_lib.grid.BYTES_PER_CELL`); a larger
+        grid raises before allocation.
+    allow_robot_mismatch : bool
+        A scene names the robot it is made for (``scene.robot``); planning it
+        with a different robot is an error unless this is True (e.g. to try
+        a modified arm on a bundled scene on purpose).
 
     Returns
     -------
@@ -389,21 +397,27 @@ def plan(robot: Scara, scene: Scene, *, goal=None, start=None, crossover_deg: fl
         ``crossover_deg``, ``margin`` or ``tolerance``, or a grid over the
         memory limit.
     """
-    if not (isinstance(crossover_deg, (int, float)) and 0 <= crossover_deg <= 90):
-        raise ValueError(f"crossover_deg must be a number of degrees in [0, 90], got {crossover_deg!r}")
-    if not isinstance(safe, (bool, np.bool_)):
-        raise ValueError(f"safe must be True or False, got {safe!r}")
-    if isinstance(margin, bool) or not isinstance(margin, (int, float, np.integer, np.floating)) \
-            or not (math.isfinite(margin) and margin >= 0):
-        raise ValueError(f"margin must be a clearance in metres, >= 0, got {margin!r}")
-    if isinstance(tolerance, bool) or not isinstance(tolerance, (int, float, np.integer, np.floating)) \
-            or not (math.isfinite(tolerance) and tolerance > 0):
-        raise ValueError(f"tolerance must be a positive distance in metres, got {tolerance!r}")
+    if not isinstance(robot, Scara):
+        raise _checks.InputError(f"robot must be a Scara (e.g. load_robot('cobra600')), got {_checks.show(robot)}")
+    if not isinstance(scene, Scene):
+        raise _checks.InputError(f"scene must be a Scene (e.g. load_scene('fig08_environment')), got {_checks.show(scene)}")
+    crossover_deg = _checks.real(crossover_deg, "crossover_deg", lo=0, hi=90, unit="degrees")
+    safe = _checks.flag(safe, "safe")
+    margin = _checks.real(margin, "margin", nonneg=True, unit="metres")
+    tolerance = _checks.real(tolerance, "tolerance", positive=True, unit="metres")
+    memory_limit = _checks.memory_limit(memory_limit)
+    if not _checks.flag(allow_robot_mismatch, "allow_robot_mismatch"):
+        _check_robot_matches(robot, scene)
     if margin and not safe:
         raise ValueError("margin is kept only by the safe planner: pass safe=True as well")
     t0 = time.perf_counter()
-    ws = discretize(robot, scene, goal=goal, start=start, memory_limit=memory_limit)
+    per_cell = (SAFE_BYTES_PER_CELL + 32 * len(scene.obstacles)) if safe else BYTES_PER_CELL
+    ws = discretize(robot, scene, goal=goal, start=start, memory_limit=memory_limit,
+                    bytes_per_cell=per_cell, extra_bytes=MIN_CHUNK * PAIR_BYTES)
     grid = ws.grid
+    # the collision test's pair buffers get what the memory limit leaves (at most the default)
+    chunk = DEFAULT_CHUNK if memory_limit is None else int(
+        min(DEFAULT_CHUNK, max(MIN_CHUNK, (memory_limit - grid.n_cells * per_cell) // PAIR_BYTES)))
     t1 = time.perf_counter()
     ik = column_ik(robot, grid)
     both = (ik.reason == IKReason.OK).all(axis=0)
@@ -417,7 +431,7 @@ def plan(robot: Scara, scene: Scene, *, goal=None, start=None, crossover_deg: fl
         start_cl = verify_motion(robot, scene.obstacles, [ws.start_q], tolerance=tolerance).clearance
         edges = _edges_from_start(robot, scene.obstacles, ik, masks, ws, margin, tolerance)
     else:
-        free, cross = collision_masks(robot, grid, ws.obstacles, ik=ik), band
+        free, cross = collision_masks(robot, grid, ws.obstacles, ik=ik, chunk=chunk), band
         if not free[state0]:
             raise ValueError(_start_problem(robot, ws, ik, free))
     t2 = time.perf_counter()
@@ -456,6 +470,22 @@ def plan(robot: Scara, scene: Scene, *, goal=None, start=None, crossover_deg: fl
                       clearance=float(clearance), motion=motion, **common,
                       timings={"discretisation": t1 - t0, "masks": t2 - t1, "fill": t3 - t2,
                                "backtrack": t4 - t3, "verify": t5 - t4})
+
+
+def _check_robot_matches(robot: Scara, scene: Scene) -> None:
+    """A scene is made for the robot it names: another one is an error (unless asked for)."""
+    try:
+        own = scene.load_robot()
+    except ValueError:
+        own = None
+    if own is not None and own == robot:
+        return
+    if own is None and scene.robot == robot.name:
+        return
+    named = f"robot file {scene.robot!r}" + (f" ({own.name})" if own is not None else " (which cannot be loaded)")
+    raise ValueError(f"scene {scene.name!r} is made for {named}, not for the robot given ({robot.name}); "
+                     f"plan it with load_robot({scene.robot!r}) — or pass allow_robot_mismatch=True "
+                     "to plan it with this robot on purpose")
 
 
 def _edges_from_start(robot, boxes, ik: ColumnIK, masks, ws: Workspace, margin, tolerance) -> np.ndarray:
@@ -545,7 +575,11 @@ def joint_trajectory(result: PlanResult, *, step_time: float = 1.0, switch_time:
     switches : ndarray of int
         Indices ``i`` where the elbow changes between waypoint ``i - 1`` and ``i``.
     """
-    switch_time = step_time if switch_time is None else switch_time
+    if not isinstance(result, PlanResult):
+        raise _checks.InputError(f"result must be a PlanResult (from plan), got {_checks.show(result)}")
+    step_time = _checks.real(step_time, "step_time", positive=True, unit="seconds")
+    switch_time = step_time if switch_time is None else _checks.real(switch_time, "switch_time", positive=True,
+                                                                     unit="seconds")
     T = result.cells[:, 3]
     sw = np.flatnonzero(np.diff(T) != 0) + 1
     dt = np.full(max(len(T) - 1, 0), float(step_time))

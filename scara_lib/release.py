@@ -28,7 +28,11 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
+import re
+import shutil
 import sys
+import tempfile
 from pathlib import Path
 
 __all__ = ["BEGIN", "END", "strip_solutions", "release_notebook", "release", "main", "NOTEBOOKS_DIR"]
@@ -45,6 +49,24 @@ class ReleaseError(ValueError):
     """A notebook or an output folder the release cannot handle."""
 
 
+#: a line that looks like a solution marker: ``# begin solution``, ``## BEGIN SOLUTION``,
+#: ``### BEGIN_SOLUTION``, ``### END SOLUTION!`` ...  Only the exact markers are markers;
+#: anything else that matches is an error, so that no solution leaks into the release
+_LOOKS_LIKE_MARKER = re.compile(r"^\s*(?:#|//|<!--)*\s*(begin|end)[\s_-]*solution", re.IGNORECASE)
+
+
+def _check_marker(line: str, where: str, n: int) -> None:
+    marker = line.strip()
+    if marker in (BEGIN, END):
+        return
+    m = _LOOKS_LIKE_MARKER.match(line)
+    if m:
+        exact = BEGIN if m.group(1).lower() == "begin" else END
+        raise ReleaseError(f"{where}, line {n}: {marker!r} looks like a solution marker but is not "
+                           f"exactly {exact!r} (nothing was written: fix the marker, or the solution "
+                           "would be handed to the students)")
+
+
 def strip_solutions(lines: list[str], stub=CODE_STUB, where: str = "cell") -> list[str]:
     """Replace every ``BEGIN``/``END SOLUTION`` block of ``lines`` (no line ends) by ``stub``.
 
@@ -56,6 +78,7 @@ def strip_solutions(lines: list[str], stub=CODE_STUB, where: str = "cell") -> li
     out: list[str] = []
     inside = False
     for n, line in enumerate(lines, start=1):
+        _check_marker(line, where, n)
         marker = line.strip()
         if marker == BEGIN:
             if inside:
@@ -74,9 +97,14 @@ def strip_solutions(lines: list[str], stub=CODE_STUB, where: str = "cell") -> li
     return out
 
 
-def _source_lines(cell) -> list[str]:
+def _source_lines(cell, where: str = "cell") -> list[str]:
     src = cell.get("source", "")
-    text = "".join(src) if isinstance(src, list) else src
+    if isinstance(src, list) and all(isinstance(x, str) for x in src):
+        text = "".join(src)
+    elif isinstance(src, str):
+        text = src
+    else:
+        raise ReleaseError(f"{where}: the cell's source is not text (a {type(src).__name__})")
     return text.split("\n")
 
 
@@ -91,9 +119,15 @@ def _set_source(cell, lines: list[str]) -> None:
 
 def release_notebook(nb: dict, name: str = "notebook") -> tuple[dict, int]:
     """The student version of one notebook (a JSON dict); returns it and the number of blocks."""
+    if not isinstance(nb, dict) or not isinstance(nb.get("cells"), list):
+        raise ReleaseError(f"{name}: not a notebook (no list of cells)")
     n_blocks = 0
-    for i, cell in enumerate(nb.get("cells", [])):
-        lines = _source_lines(cell)
+    for i, cell in enumerate(nb["cells"]):
+        if not isinstance(cell, dict):
+            raise ReleaseError(f"{name}, cell {i}: not a notebook cell (a {type(cell).__name__})")
+        lines = _source_lines(cell, f"{name}, cell {i}")
+        for n, line in enumerate(lines, start=1):
+            _check_marker(line, f"{name}, cell {i}", n)
         if not any(ln.strip() == BEGIN for ln in lines):
             if any(ln.strip() == END for ln in lines):
                 raise ReleaseError(f"{name}, cell {i}: '{END}' without '{BEGIN}'")
@@ -115,41 +149,78 @@ def _dumps(nb: dict) -> str:
     return json.dumps(nb, sort_keys=True, indent=1, ensure_ascii=False) + "\n"
 
 
+def _inside(path: Path, folder: Path) -> bool:
+    return path == folder or folder in path.parents
+
+
 def release(out_dir, source=None) -> list[Path]:
     """Write the student release of every notebook of ``source`` into ``out_dir``.
 
-    Returns the paths written.
+    Returns the paths written.  All of the release is built in a temporary
+    folder next to ``out_dir`` and moved into place only when every notebook
+    succeeded: an error leaves ``out_dir`` as it was.
 
     Raises
     ------
     ReleaseError
-        If ``out_dir`` is the source folder, the source has no notebooks, or a
-        notebook has unbalanced solution markers (nothing is written then).
+        If ``out_dir`` is empty, the source folder or inside it (or inside the
+        repository's ``notebooks/``, where pytest would collect the stubs), a
+        notebook is malformed or has unbalanced or near-miss solution markers,
+        or the output cannot be written (nothing is written then).
     """
+    if out_dir is None or not str(out_dir).strip():
+        raise ReleaseError("the output folder is empty: give a folder such as student/")
     src = Path(NOTEBOOKS_DIR if source is None else source)
     out = Path(out_dir)
     if not src.is_dir():
         raise ReleaseError(f"source folder {str(src)!r} does not exist")
-    if out.exists() and out.resolve() == src.resolve():
-        raise ReleaseError(f"the output folder {str(out)!r} is the notebooks folder itself: "
-                           "the release would overwrite the solutions; choose another folder")
-    if out.exists() and not out.is_dir():
-        raise ReleaseError(f"the output {str(out)!r} exists and is not a folder")
+    out_r, src_r = out.resolve(), src.resolve()
+    for folder in {src_r, Path(NOTEBOOKS_DIR).resolve()}:
+        if _inside(out_r, folder):
+            what = "the notebooks folder itself" if out_r == folder else f"inside {str(folder)!r}"
+            raise ReleaseError(f"the output folder {str(out)!r} is {what}: the release would overwrite "
+                               "the solutions or be collected by pytest; choose a folder outside it")
+    for parent in [out_r, *out_r.parents]:
+        if parent.exists():
+            if not parent.is_dir():
+                raise ReleaseError(f"the output {str(out)!r} cannot be a folder: {str(parent)!r} is a file")
+            break
     notebooks = sorted(p for p in src.glob("*.ipynb") if p.is_file())
     if not notebooks:
         raise ReleaseError(f"no notebooks (*.ipynb) in {str(src)!r}")
     # build everything first, so that a bad notebook leaves nothing half written
     texts = []
     for p in notebooks:
-        nb = json.loads(p.read_text(encoding="utf-8"))
+        try:
+            nb = json.loads(p.read_text(encoding="utf-8"))
+        except UnicodeDecodeError:
+            raise ReleaseError(f"{p.name}: not UTF-8 text") from None
+        except json.JSONDecodeError as exc:
+            raise ReleaseError(f"{p.name}: not a valid notebook (truncated or malformed JSON: {exc})") from None
+        except (OSError, RecursionError) as exc:
+            raise ReleaseError(f"{p.name}: cannot be read ({exc})") from None
         nb, _ = release_notebook(nb, name=p.name)
         texts.append((p.name, _dumps(nb)))
-    out.mkdir(parents=True, exist_ok=True)
-    written = []
-    for name, text in texts:
-        target = out / name
-        target.write_text(text, encoding="utf-8")
-        written.append(target)
+        target = out / p.name
+        if target.exists() and not target.is_file():
+            raise ReleaseError(f"{str(target)!r} exists and is not a file: move it away first")
+    try:
+        anchor = next(q for q in [out_r, *out_r.parents] if q.exists())
+        tmp = Path(tempfile.mkdtemp(prefix=".release-", dir=anchor))
+    except OSError as exc:
+        raise ReleaseError(f"cannot write into {str(out)!r} ({exc.strerror or exc})") from None
+    try:
+        for name, text in texts:
+            (tmp / name).write_text(text, encoding="utf-8")
+        out.mkdir(parents=True, exist_ok=True)
+        written = []
+        for name, _ in texts:
+            os.replace(tmp / name, out / name)     # the same file system: each move is atomic
+            written.append(out / name)
+    except OSError as exc:
+        raise ReleaseError(f"cannot write the release into {str(out)!r} ({exc.strerror or exc})") from None
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
     return written
 
 
@@ -165,6 +236,9 @@ def main(argv=None) -> int:
     try:
         written = release(args.out_dir, args.source)
     except ReleaseError as exc:
+        print(f"release: error: {exc}", file=sys.stderr)
+        return 2
+    except (OSError, ValueError) as exc:  # anything else the file system says: one line, no traceback
         print(f"release: error: {exc}", file=sys.stderr)
         return 2
     for p in written:

@@ -25,6 +25,8 @@ from pathlib import Path
 
 import numpy as np
 
+from . import _checks
+
 from .floodfill import DESTINATION, FREE, OBSTACLE, ROBOT, WallMaze
 from .resources import data_dir
 
@@ -35,23 +37,23 @@ __all__ = ["WORLDS_DIR", "FOOTPRINTS", "FIG3_BOXES", "world_path", "list_worlds"
 WORLDS_DIR = data_dir() / "worlds"
 
 #: a few robot footprints (True = robot cell), for the widgets and tests
-FOOTPRINTS = {
+FOOTPRINTS = _checks.FrozenMap({k: _checks.frozen_array(v) for k, v in {
     "point": np.array([[1]], dtype=bool),
     "2x2 square": np.ones((2, 2), dtype=bool),
     "1x2 bar": np.ones((1, 2), dtype=bool),
     "2x1 bar": np.ones((2, 1), dtype=bool),
     "3x3 square": np.ones((3, 3), dtype=bool),
     "L (3 cells)": np.array([[1, 0], [1, 1]], dtype=bool),
-}
+}.items()})
 
 #: a continuous world like the paper's Fig. 3a, rectangles (x0, y0, x1, y1) in cell
 #: units (x along columns, y along rows); ``rasterize_boxes((12, 7), **FIG3_BOXES)``
 #: gives ``load_world("paper_fig13")``
-FIG3_BOXES = {
-    "obstacles": [(2.3, 2.2, 4.7, 5.5), (0.0, 5.3, 3.6, 6.8), (2.2, 6.5, 2.8, 7.4)],
-    "robot": [(0.15, 8.15, 1.85, 9.85)],
-    "destination": [(0.1, 2.1, 1.9, 4.9)],
-}
+FIG3_BOXES = _checks.FrozenMap({
+    "obstacles": ((2.3, 2.2, 4.7, 5.5), (0.0, 5.3, 3.6, 6.8), (2.2, 6.5, 2.8, 7.4)),
+    "robot": ((0.15, 8.15, 1.85, 9.85),),
+    "destination": ((0.1, 2.1, 1.9, 4.9),),
+})
 
 
 def world_path(name_or_path, suffix: str = ".txt") -> Path:
@@ -62,6 +64,16 @@ def world_path(name_or_path, suffix: str = ".txt") -> Path:
     if not p.is_file():
         raise FileNotFoundError(f"no world file {str(p)!r}")
     return p
+
+
+def _read_text(p: Path) -> str:
+    """The file's text; unreadable or non-UTF-8 files are a ValueError naming the file."""
+    try:
+        return p.read_bytes().decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise ValueError(f"{p}: not UTF-8 text (byte at position {exc.start})") from None
+    except OSError as exc:
+        raise ValueError(f"{p}: cannot be read ({exc.strerror or exc})") from None
 
 
 def list_worlds(suffix: str = ".txt") -> list[str]:
@@ -103,8 +115,9 @@ def parse_world(text: str, source: str = "<string>") -> np.ndarray:
         if width is None:
             width = len(row)
         elif len(row) != width:
+            where = f"layer {len(layers)}, row {len(rows)}" if layers or "---" in text else f"row {len(rows)}"
             raise ValueError(f"{source}, line {lineno}: {len(row)} values, expected {width} "
-                             "(ragged rows)")
+                             f"(ragged rows: {where} is shorter or longer than the rows before)")
         bad = [v for v in row if v not in (FREE, OBSTACLE, ROBOT, DESTINATION)]
         if bad:
             raise ValueError(f"{source}, line {lineno}: value {bad[0]} is not one of "
@@ -154,7 +167,7 @@ def load_world(name_or_path) -> np.ndarray:
         No such file.
     """
     p = world_path(name_or_path, ".txt")
-    return parse_world(p.read_text(encoding="utf-8"), str(p))
+    return parse_world(_read_text(p), str(p))
 
 
 # ---------------------------------------------------------------------- wall mazes
@@ -239,7 +252,7 @@ def load_maze(name_or_path) -> WallMaze:
         A malformed drawing; the message names the file and the line.
     """
     p = world_path(name_or_path, ".maze")
-    return parse_maze(p.read_text(encoding="utf-8"), str(p), name=p.stem)
+    return parse_maze(_read_text(p), str(p), name=p.stem)
 
 
 # -------------------------------------------------------------------------- builders
@@ -265,12 +278,25 @@ def rasterize_boxes(shape, *, obstacles=(), robot=(), destination=()) -> np.ndar
     array([[-2, -1,  0],
            [ 0, -1,  0]])
     """
+    if isinstance(shape, (str, bytes)) or not hasattr(shape, "__len__") or len(shape) != 2:
+        raise _checks.InputError(f"shape must be (rows, columns), got {_checks.show(shape)}")
+    shape = tuple(_checks.integer(n, "shape", positive=True) for n in shape)
     out = np.zeros(shape, dtype=np.int64)
-    for code, boxes in ((DESTINATION, destination), (ROBOT, robot), (OBSTACLE, obstacles)):
-        for x0, y0, x1, y1 in boxes:
+    for code, (what, boxes) in ((DESTINATION, ("destination", destination)), (ROBOT, ("robot", robot)),
+                                (OBSTACLE, ("obstacles", obstacles))):
+        if boxes is None or isinstance(boxes, (str, bytes, dict)):
+            raise _checks.InputError(f"{what} must be a sequence of rectangles (x0, y0, x1, y1), "
+                                     f"got {_checks.show(boxes)}")
+        for i, rect in enumerate(boxes):
+            x0, y0, x1, y1 = _checks.vector(rect, f"{what}[{i}]", 4, what="numbers (x0, y0, x1, y1)")
+            if x1 <= x0 or y1 <= y0:
+                # the same rule as the 3-D boxes: a rectangle needs a positive area
+                raise _checks.InputError(f"{what}[{i}] = {_checks.show(rect)} needs x0 < x1 and y0 < y1 "
+                                         "(a rectangle with a positive area)")
+            # cells overlapping the rectangle with positive area: c < x1 and c + 1 > x0
             c0, c1 = max(int(np.floor(x0)), 0), min(int(np.ceil(x1)), shape[1])
             r0, r1 = max(int(np.floor(y0)), 0), min(int(np.ceil(y1)), shape[0])
-            out[r0:r1, c0:c1] = code
+            out[r0:max(r0, r1), c0:max(c0, c1)] = code
     return out
 
 

@@ -317,6 +317,8 @@ CHECKERS = {
     "check_ik_branch": ("ik_branch", ["ik_branch_wrong_sign", "ik_branch_no_limits", "ik_branch_d_sign"]),
     "check_cell_to_point": ("cell_to_point", ["cell_to_point_transpose", "cell_to_point_no_dz"]),
     "check_point_to_cell": ("point_to_cell", ["point_to_cell_floor", "point_to_cell_inverse"]),
+    # the wrong solutions of notebook 04's collision test are in tests/test_course_04.py
+    "check_cell_collision": ("cell_is_free", []),
     "check_crossover_band": ("in_crossover_band", ["in_band_zero_only", "in_band_no_abs"]),
     "check_fewest_switches": ("fewest_switches_path", ["fewest_switches_greedy", "fewest_switches_no_switch"]),
 }
@@ -325,6 +327,7 @@ CHECKERS = {
 def test_the_table_names_every_checker_and_wrong_solution(nb, wrong):
     from scara_lib.exercises import nb06_real_arm         # notebook 06's: tests/test_exercises_06.py
     checkers = {n for n in ex.__all__ if n.startswith("check_")} - set(nb06_real_arm.__all__)
+    checkers -= {"check_dual_fill"}                        # exercise 05-3's: tests/test_course_05.py
     assert set(CHECKERS) | {"check_elbow_goal"} == checkers
     for name, (right, wrongs) in CHECKERS.items():
         assert callable(nb[right]) and all(w in wrong for w in wrongs), name

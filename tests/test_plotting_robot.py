@@ -14,6 +14,7 @@ from matplotlib.legend import Legend  # noqa: E402
 
 from scara_lib import IKReason  # noqa: E402
 from scara_lib import plotting  # noqa: E402
+from scara_lib.plotting import palette  # noqa: E402
 from scara_lib.plotting import (draw_boxes_3d, draw_boxes_top, draw_ik_solutions,  # noqa: E402
                                 draw_robot, draw_robot_top, draw_scene, draw_workspace_top)
 from scara_lib.widgets import ik_widget, teach_widget  # noqa: E402
@@ -71,7 +72,13 @@ def test_draw_robot_frames_and_new_axes(cobra):
     n_plain = len(draw_robot(cobra, 0.0, 0.5, 0.0))
     arts = draw_robot(cobra, 0.0, 0.5, 0.0, frames=True)
     assert arts[0].axes.name == "3d"
-    assert len(arts) == n_plain + 4 * 3 + 4          # 3 axes and a number per frame
+    added = arts[n_plain:]
+    lines = [a for a in added if isinstance(a, matplotlib.lines.Line2D)]
+    texts = [a.get_text() for a in added if isinstance(a, matplotlib.text.Text)]
+    assert len(lines) == 4 * 3 and len(lines) + len(texts) == len(added)    # 3 axes per frame
+    # every axis is named at its tip exactly once ("$x_1$"; tips that fall together share a label)
+    names = sorted(n.strip() for t in texts for n in t.strip("$").replace("=", ",").split(","))
+    assert names == sorted(f"{ax}_{k}" for k in range(4) for ax in "xyz")
 
 
 def test_draw_robot_rejects_2d_axes(cobra):
@@ -148,7 +155,7 @@ def test_draw_ik_solutions_titles(cobra):
     assert t2.startswith("solution 2 (θ2 = -68.8°)")
 
 
-def test_draw_ik_solutions_invalid_in_red(cobra):
+def test_draw_ik_solutions_invalid_in_warn_colour(cobra):
     # solution 2 of this point needs θ1 = +130°, beyond the ±105° limit
     p = cobra.fk(math.radians(50.0), math.radians(89.43), 0.1)
     q, valid, reason = cobra.ik(*p)
@@ -156,7 +163,9 @@ def test_draw_ik_solutions_invalid_in_red(cobra):
     arts = draw_ik_solutions(cobra, p)
     axes = arts[0].figure.axes
     assert axes[1].get_title().endswith("— θ1 limit")
-    assert matplotlib.colors.same_color(axes[1].title.get_color(), "tab:red")
+    # the invalid solution's title sits on the palette's "what went wrong" colour (orange)
+    assert matplotlib.colors.same_color(axes[1].title.get_bbox_patch().get_edgecolor(), palette.WARN)
+    assert axes[0].title.get_bbox_patch() is None
     assert not axes[0].get_title().endswith("limit")
 
 

@@ -161,11 +161,26 @@ def test_a_robot_that_does_not_fit_falls_back_to_the_worlds_own_robot(expected_i
     assert not any(line.startswith("robot does not fit") for line in _shown(out))
 
 
-@pytest.mark.xfail(strict=True, raises=AssertionError, reason="library bug: with footprints lacking '2x2 square' the footprint "
-                                       "dropdown starts at None and the first rebuild raises KeyError(None)")
 def test_custom_footprints_without_the_2x2_square():
+    """Footprints without a "2x2 square" key: the explorer opens on the first one
+    (it used to start at None and raise KeyError(None))."""
     fps = {"bar of 3": np.ones((1, 3), dtype=bool), "point": np.ones((1, 1), dtype=bool)}
     w = footprint_explorer(worlds=["open_field"], footprints=fps)
-    _, fp_dd, _, _, out = _parts(w)
-    assert fp_dd.value == "bar of 3"
-    assert _shown(out)[0].startswith("open_field, bar of 3 (3 cells), reference (0, 0): ")
+    world_dd, fp_dd, ref_dd, k_sl, out = _parts(w)
+    assert (world_dd.value, fp_dd.value) == ("open_field", "bar of 3")
+    world = place_robot(load_world("open_field"), fps["bar of 3"], (0, 0))
+    res = flood_fill(world)
+    assert list(ref_dd.options) == [("(0, 0)", 0), ("(0, 1)", 1), ("(0, 2)", 2)]
+    assert k_sl.max == res.n_steps
+    lines = _shown(out)
+    assert lines[0].startswith("open_field, bar of 3 (3 cells), reference (0, 0): ")
+    assert lines[0] == _header("open_field", "bar of 3", world, (0, 0))
+    fp_dd.value = "point"                          # the other custom footprint works too
+    assert _shown(out)[0] == _header("open_field", "point", load_world("open_field"), (0, 0))
+
+
+def test_empty_choices_are_refused():
+    with pytest.raises(ValueError, match="at least one footprint"):
+        footprint_explorer(footprints={})
+    with pytest.raises(ValueError, match="at least one world"):
+        footprint_explorer(worlds=[])

@@ -60,13 +60,14 @@ def test_3d_layers():
 
 
 @pytest.mark.parametrize("text, match", [
-    ("-2 0 -3\n0 0\n", r"line 2: 2 values, expected 3 \(ragged rows\)"),
+    ("-2 0 -3\n0 0\n", r"line 2: 2 values, expected 3 \(ragged rows: row 1 "),
     ("# c\n-2 0 x\n", r"line 2: 'x' is not an integer"),
     ("-2 0 1.5\n", r"line 1: '1.5' is not an integer"),
     ("-2 0 -3\n0 4 0\n", r"line 2: value 4 is not one of 0, -1, -2, -3"),
     ("-2 0 -3\n0 1 0\n", r"line 2: value 1 is not one of"),
     ("# only a comment\n", "no matrix rows"),
-    ("-2 0\n---\n0 0 -3\n", "ragged rows"),
+    ("-2 0\n---\n0 0 -3\n", r"line 3: 3 values, expected 2 \(ragged rows: layer 1, row 0 "),
+    ("-2 0\n0 0\n---\n0 0\n0 -3 0\n", r"line 5: .*layer 1, row 1 "),
     ("-2 0\n---\n---\n0 -3\n", "line 3: empty layer"),
 ])
 def test_malformed_world_file_names_file_and_line(tmp_path, text, match):

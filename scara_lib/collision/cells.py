@@ -39,8 +39,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .. import _checks
 from ..grid import WorkspaceGrid
-from ..kinematics import Elbow, IKReason, Scara
+from ..kinematics import Elbow, IKReason, Scara, as_robot
 
 __all__ = ["EPS2", "ColumnIK", "column_ik", "capsule_cells", "collision_masks", "Occupancy", "link_occupancy"]
 
@@ -116,6 +117,8 @@ class ColumnIK:
 def column_ik(robot: Scara, grid: WorkspaceGrid) -> ColumnIK:
     """IK (eq. 23) for every column and layer, exploiting that θ1, θ2 depend on
     (x, y) only and d on z only."""
+    as_robot(robot)
+    _as_grid(grid)
     F, C, H = grid.shape
     f, c = np.meshgrid(np.arange(F), np.arange(C), indexing="ij")
     p = grid.e_to_0(grid.cell_to_e(f, c, 0))
@@ -125,6 +128,13 @@ def column_ik(robot: Scara, grid: WorkspaceGrid) -> ColumnIK:
     d_h = robot.d_of_z(z_h)                                               # eq. 23: d(z)
     return ColumnIK(theta1=q[..., 0], theta2=q[..., 1], reason=reason, d=d_h,
                     d_ok=robot.within(d_h, robot.d_limits))
+
+
+def _as_grid(grid) -> WorkspaceGrid:
+    if not isinstance(grid, WorkspaceGrid):
+        raise _checks.InputError(f"grid must be a WorkspaceGrid (e.g. WorkspaceGrid.for_robot(robot, 0.02)), "
+                                 f"got {_checks.show(grid)}")
+    return grid
 
 
 def _seg_dist2(px, py, ax, ay, bx, by):
@@ -137,8 +147,15 @@ def _seg_dist2(px, py, ax, ay, bx, by):
     return dx * dx + dy * dy
 
 
+#: point-segment pairs the collision test evaluates at once, by default and at least
+DEFAULT_CHUNK, MIN_CHUNK = 1_000_000, 65_536
+#: bytes live per pair in those loops (float64 temporaries of ``_seg_dist2``; measured
+#: ~38 B with tracemalloc): the planner counts ``chunk · PAIR_BYTES`` in its memory limit
+PAIR_BYTES = 48
+
+
 def collision_masks(robot: Scara, grid: WorkspaceGrid, obstacles: np.ndarray, *,
-                    ik: ColumnIK | None = None, chunk: int = 4_000_000) -> np.ndarray:
+                    ik: ColumnIK | None = None, chunk: int = DEFAULT_CHUNK) -> np.ndarray:
     """Where each solution can be without collision, for all cells at once.
 
     Parameters
@@ -158,6 +175,10 @@ def collision_masks(robot: Scara, grid: WorkspaceGrid, obstacles: np.ndarray, *,
         elbow: the IK is valid there (eq. 23) and no link overlaps an obstacle
         cell or leaves the matrix.
     """
+    as_robot(robot)
+    _as_grid(grid)
+    _checks.mask(obstacles, "obstacles", grid.shape)
+    chunk = _checks.integer(chunk, "chunk", positive=True)
     F, C, H = grid.shape
     ik = column_ik(robot, grid) if ik is None else ik
     col_ok = ik.reason == IKReason.OK                                   # (2, F, C)
@@ -318,8 +339,11 @@ def link_occupancy(robot: Scara, grid: WorkspaceGrid, obstacles: np.ndarray, cel
     ValueError
         If ``cell`` lies outside the matrix or ``elbow`` is not an elbow.
     """
+    as_robot(robot)
+    _as_grid(grid)
+    _checks.mask(obstacles, "obstacles", grid.shape)
     elbow = Elbow.coerce(elbow)
-    f, c, h = (int(v) for v in cell)
+    f, c, h = _checks.cell(cell, "cell")
     point = grid.to_point(f, c, h)                         # raises outside the matrix
     q, valid, reason = robot.ik(*point)
     k = elbow.index

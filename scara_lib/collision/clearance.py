@@ -66,7 +66,7 @@ import sympy as sp
 
 from .. import symbolic as S
 from ..data import Box, Scene
-from ..kinematics import Scara
+from ..kinematics import Scara, as_robot
 
 __all__ = ["MOVING_LINKS", "BoxArrays", "ConfigurationClearance", "as_box_arrays", "point_box_distance",
            "segment_box_distance", "signed_segment_box_distance", "min_clearance_over_boxes",
@@ -470,6 +470,7 @@ def configuration_clearance(robot: Scara, boxes, theta1, theta2, d) -> Configura
     >>> cc.clearance.shape, bool(cc.clearance[0] > 0)
     ((1,), True)
     """
+    as_robot(robot)
     B = as_box_arrays(boxes)
     segs = moving_link_segments(robot, theta1, theta2, d)
     best = link = box = None

@@ -48,7 +48,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ..kinematics import Scara
+from ..kinematics import Scara, as_robot
 from .clearance import MOVING_LINKS, as_box_arrays, configuration_clearance
 
 __all__ = ["MotionCheck", "Worst", "verify_motion", "max_point_speed", "samples_needed", "CHUNK"]
@@ -273,6 +273,7 @@ def verify_motion(robot: Scara, scene_or_boxes, joints, *, tolerance: float = 5e
     >>> check.safe, check.samples
     (False, 1301)
     """
+    as_robot(robot)
     q = _joints_array(joints)
     if isinstance(tolerance, bool) or not isinstance(tolerance, (int, float, np.floating, np.integer)) \
             or not (math.isfinite(tolerance) and tolerance > 0):

@@ -41,7 +41,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..grid import WorkspaceGrid
-from ..kinematics import Scara
+from ..kinematics import as_robot, Scara
 from .cells import ColumnIK
 from .clearance import BoxArrays, as_box_arrays, min_clearance_over_boxes, moving_link_segments
 from .motion import max_point_speed, samples_needed
@@ -241,6 +241,7 @@ def safe_masks(robot: Scara, grid: WorkspaceGrid, boxes, ik: ColumnIK, band: np.
     """
     from ..planner import MOVES                      # the face moves, in the fill's order
 
+    as_robot(robot)
     B = as_box_arrays(boxes)
     F, C, H = grid.shape
     y_f, x_c, z_h = grid.axes_0()

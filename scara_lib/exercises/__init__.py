@@ -27,9 +27,10 @@ Checkers per notebook (one module each)
     :func:`check_footprint_fill`
 03  :mod:`.nb03_kinematics`: :func:`check_arrival_solution`, :func:`check_T2`,
     :func:`check_ik_branch`
-04  :mod:`.nb04_workspace`: :func:`check_cell_to_point`, :func:`check_point_to_cell`
+04  :mod:`.nb04_workspace`: :func:`check_cell_to_point`, :func:`check_point_to_cell`,
+    :func:`check_cell_collision`
 05  :mod:`.nb05_planner`: :func:`check_crossover_band`, :func:`check_elbow_goal`,
-    :func:`check_fewest_switches`
+    :func:`check_dual_fill`, :func:`check_fewest_switches`
 06  :mod:`.nb06_real_arm`: :func:`check_inflated_radius`, :func:`check_move_is_safe`,
     :func:`check_colliding_scene`
 
@@ -46,21 +47,22 @@ check_neighbours: neighbours is not implemented yet (0 of 14 cases checked).
 >>> report.ok, report.status
 (False, 'not implemented')
 """
-from ._report import CheckReport
+from ._report import CheckReport, set_time_limit, time_limit
 from .nb01_flood_fill import check_backtrack, check_fill, check_iteration_counts, check_neighbours, example_world
 from .nb02_footprint import check_footprint, check_footprint_fill, check_markable
 from .nb03_kinematics import check_arrival_solution, check_ik_branch, check_T2
-from .nb04_workspace import check_cell_to_point, check_point_to_cell
-from .nb05_planner import check_crossover_band, check_elbow_goal, check_fewest_switches, example_switch_problem
+from .nb04_workspace import check_cell_collision, check_cell_to_point, check_point_to_cell
+from .nb05_planner import (check_crossover_band, check_dual_fill, check_elbow_goal, check_fewest_switches,
+                           example_dual_fill_problem, example_switch_problem)
 from .nb06_real_arm import check_colliding_scene, check_inflated_radius, check_move_is_safe
 
 __all__ = [
-    "CheckReport",
+    "CheckReport", "set_time_limit", "time_limit",
     "check_neighbours", "check_iteration_counts", "check_backtrack", "check_fill",
     "check_footprint", "check_markable", "check_footprint_fill",
     "check_arrival_solution", "check_T2", "check_ik_branch",
-    "check_cell_to_point", "check_point_to_cell",
-    "check_crossover_band", "check_elbow_goal", "check_fewest_switches",
+    "check_cell_to_point", "check_point_to_cell", "check_cell_collision",
+    "check_crossover_band", "check_elbow_goal", "check_dual_fill", "check_fewest_switches",
     "check_inflated_radius", "check_move_is_safe", "check_colliding_scene",
-    "example_world", "example_switch_problem",
+    "example_world", "example_dual_fill_problem", "example_switch_problem",
 ]

@@ -10,9 +10,17 @@ and numbers used in the reports, and the drawing of a failing path.
 """
 from __future__ import annotations
 
+import _thread
+import copy
+import os
 import re
+import signal
 import sysconfig
+import threading
+import time
 import traceback
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable
@@ -22,7 +30,8 @@ import numpy as np
 
 from ..floodfill import DESTINATION, OBSTACLE
 
-__all__ = ["CheckReport", "Case", "BadAnswer", "run", "report_not_set", "block", "fmt_cell", "fmt_cells",
+__all__ = ["CheckReport", "Case", "BadAnswer", "run", "report_not_set", "set_time_limit", "time_limit",
+           "safe_repr", "block", "fmt_cell", "fmt_cells",
            "fmt_matrix", "fmt_num", "as_cells", "inside", "values_problem", "draw_paths"]
 
 
@@ -125,7 +134,10 @@ def _where(filename: str) -> str:
 
 def _describe_exception(exc: BaseException) -> str:
     """``IndexError: ...`` and the last line of the student's code that was running."""
-    msg = str(exc)
+    try:
+        msg = _clip(str(exc), 300)
+    except Exception:  # noqa: BLE001 - an exception whose __str__ raises
+        msg = "<a message that cannot be shown>"
     head = f"{type(exc).__name__}: {msg}" if msg else type(exc).__name__
     frames = traceback.extract_tb(exc.__traceback__)
     mine = [f for f in frames if not _is_library_file(f.filename)]
@@ -136,6 +148,127 @@ def _describe_exception(exc: BaseException) -> str:
     return (f"your code raised {head}\n"
             f"    in {_where(frame.filename)}, line {frame.lineno}, in {frame.name}:\n"
             f"        {line}")
+
+
+# ======================================================================= time limits
+def _limits_from_env() -> tuple[float, float]:
+    """``SCARA_CHECK_TIME_LIMIT="10"`` or ``"10,60"``: seconds per call and in total."""
+    raw = os.environ.get("SCARA_CHECK_TIME_LIMIT", "")
+    try:
+        parts = [float(v) for v in raw.split(",") if v.strip()]
+    except ValueError:
+        parts = []
+    per = parts[0] if parts and parts[0] > 0 else 10.0
+    total = parts[1] if len(parts) > 1 and parts[1] > 0 else max(60.0, per)
+    return per, total
+
+
+_LIMITS = dict(zip(("per_call", "total"), _limits_from_env()))
+#: largest report text (characters): a huge answer must not flood the notebook
+MAX_REPORT = 4000
+MAX_SHOWN = 1200
+
+
+def set_time_limit(per_call: float | None = None, total: float | None = None) -> dict:
+    """Change how long a self-check lets the student's code run (seconds).
+
+    ``per_call``: one call of the student's function (default 10 s);
+    ``total``: all the calls of one check together (default 60 s).  ``None``
+    keeps a value.  The defaults can also be set with the environment variable
+    ``SCARA_CHECK_TIME_LIMIT="10,60"``.  Returns the limits now in force.
+
+    Examples
+    --------
+    >>> old = set_time_limit()
+    >>> set_time_limit(per_call=5)["per_call"]
+    5.0
+    >>> _ = set_time_limit(**old)
+    """
+    for key, v in (("per_call", per_call), ("total", total)):
+        if v is not None:
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not v > 0:
+                raise ValueError(f"{key} must be a positive number of seconds, got {v!r}")
+            _LIMITS[key] = float(v)
+    return dict(_LIMITS)
+
+
+@contextmanager
+def time_limit(per_call: float | None = None, total: float | None = None):
+    """``with time_limit(per_call=2):`` the checks inside use these limits."""
+    old = dict(_LIMITS)
+    set_time_limit(per_call, total)
+    try:
+        yield dict(_LIMITS)
+    finally:
+        _LIMITS.update(old)
+
+
+class _TookTooLong(BaseException):
+    """Raised inside the student's code when its time is up (a BaseException, so
+    that a student's ``except Exception`` cannot swallow it)."""
+
+
+@contextmanager
+def _deadline(seconds: float):
+    """Interrupt the code in the block after ``seconds``.
+
+    In the main thread on Unix (a Jupyter kernel) a SIGALRM timer raises
+    :class:`_TookTooLong` wherever the student's code is, even in
+    ``while True: pass`` or ``time.sleep``.  Elsewhere (Windows) a watchdog
+    thread interrupts the main thread.  In other threads no limit is possible
+    and none is applied.
+    """
+    if threading.current_thread() is not threading.main_thread() or seconds <= 0:
+        yield
+        return
+    if hasattr(signal, "setitimer"):
+        def _alarm(signum, frame):
+            raise _TookTooLong()
+        old = signal.signal(signal.SIGALRM, _alarm)
+        signal.setitimer(signal.ITIMER_REAL, seconds)
+        try:
+            yield
+        finally:
+            signal.setitimer(signal.ITIMER_REAL, 0)
+            signal.signal(signal.SIGALRM, old)
+        return
+    fired, done = threading.Event(), threading.Event()
+
+    def _watch():
+        if not done.wait(seconds):
+            fired.set()
+            _thread.interrupt_main()
+
+    threading.Thread(target=_watch, daemon=True).start()
+    try:
+        yield
+    except KeyboardInterrupt:
+        if fired.is_set():
+            raise _TookTooLong() from None
+        raise
+    finally:
+        done.set()
+
+
+def safe_repr(value, limit: int = MAX_SHOWN) -> str:
+    """``repr(value)`` shortened to ``limit`` characters; never raises (a student's
+    object may have a ``__repr__`` that raises or never ends)."""
+    try:
+        with _deadline(2.0):
+            text = repr(value)
+    except (_TookTooLong, Exception, SystemExit):  # noqa: BLE001
+        text = f"<a {type(value).__name__} whose repr() failed>"
+    return _clip(text, limit)
+
+
+def _clip(text, limit: int) -> str:
+    try:
+        text = str(text)
+    except Exception:  # noqa: BLE001
+        text = "<text that cannot be shown>"
+    if len(text) > limit:
+        text = text[:limit] + f" ... ({len(text) - limit} more characters)"
+    return text
 
 
 # ============================================================================ the runner
@@ -160,7 +293,19 @@ def block(label: str, text: str, n: int = 2) -> str:
 
 
 def _copy_args(args: tuple) -> tuple:
-    return tuple(a.copy() if isinstance(a, np.ndarray) else a for a in args)
+    # every call gets its own copies: a student's function that changes its
+    # arguments (a matrix, a robot's parts) cannot change the next case or the library
+    out = []
+    for a in args:
+        if isinstance(a, np.ndarray):
+            a = a.copy()
+        elif not callable(a):
+            try:
+                a = copy.deepcopy(a)
+            except Exception:  # noqa: BLE001 - objects that cannot be copied are passed as they are
+                pass
+        out.append(a)
+    return tuple(out)
 
 
 def _fn_name(fn) -> str:
@@ -186,6 +331,11 @@ def run(name: str, student, cases: list[Case], *, call: Callable | None = None,
         draw: bool = True) -> CheckReport:
     """Run ``student`` on every case, print the report and return it.
 
+    The student's code runs under a time limit (:func:`set_time_limit`: 10 s a
+    call and 60 s a check by default), its exceptions (``SystemExit`` too) are
+    reported and never raised, a generator or an answer whose ``repr`` fails is
+    reported, and the report is kept short whatever the answer's size.
+
     Parameters
     ----------
     name : str
@@ -203,28 +353,56 @@ def run(name: str, student, cases: list[Case], *, call: Callable | None = None,
     -------
     CheckReport
     """
+    if not callable(student):
+        text = (f"{name}: give the check your function itself, e.g. {name}(my_function) "
+                f"(got {safe_repr(student, 80)}, which cannot be called).")
+        print(text)
+        return CheckReport(name, 0, len(cases), text, "failed", text)
     call = call or (lambda fn, args: fn(*args))
-    fname = _fn_name(student)
+    fname = _clip(_fn_name(student), 80)
     n = len(cases)
+    per_call, total = _LIMITS["per_call"], _LIMITS["total"]
+    t_start = time.monotonic()
     n_passed, failure, fail_case, fail_answer = 0, None, None, None
     for i, case in enumerate(cases, start=1):
         answer, problem, have_answer = None, None, False
+        left = total - (time.monotonic() - t_start)
+        if left <= 0:
+            text = (f"{name}: {n_passed} of {n} cases passed, then the check stopped: your code took "
+                    f"longer than {total:g} s in total (the limit of one check; see "
+                    "scara_lib.exercises.set_time_limit).")
+            if failure is not None:
+                text += "\n" + failure
+            print(text)
+            return CheckReport(name, n_passed, n, failure or text, "failed", text)
+        limit = min(per_call, left)
         try:
-            answer = call(student, _copy_args(case.args))
-            have_answer = True
-        except BadAnswer as exc:
-            problem = str(exc)
-        except NotImplementedError:
-            return _not_implemented(name, fname, n)
-        except Exception as exc:  # the student's code failed: report, do not raise
-            problem = _describe_exception(exc)
-        if have_answer:
-            try:
+            with _deadline(limit):
+                answer = call(student, _copy_args(case.args))
+                if isinstance(answer, Iterator):
+                    raise BadAnswer(f"your function returned a {type(answer).__name__} (an iterator, "
+                                    "e.g. from `yield` or a generator expression); return the answer "
+                                    "itself: a number, a list or an array")
+                have_answer = True
                 problem = case.verify(answer)
-            except BadAnswer as exc:
-                problem = str(exc)
-            except Exception as exc:
-                problem = f"your answer could not be checked ({type(exc).__name__}: {exc})"
+        except _TookTooLong:
+            problem = (f"your code took longer than {limit:g} s on this case (a loop that never ends? "
+                       "see scara_lib.exercises.set_time_limit to allow more)")
+        except BadAnswer as exc:
+            problem = _clip(exc, 600)
+        except NotImplementedError:
+            if not have_answer:
+                return _not_implemented(name, fname, n)
+            problem = "your answer could not be checked (NotImplementedError)"
+        except SystemExit as exc:
+            problem = f"your code called exit() / raised SystemExit({_clip(exc.code, 60)!s})"
+        except KeyboardInterrupt:
+            raise  # the student pressed stop: stop the check too
+        except Exception as exc:  # the student's code failed: report, do not raise
+            if have_answer:
+                problem = f"your answer could not be checked ({type(exc).__name__}: {_clip(exc, 300)})"
+            else:
+                problem = _describe_exception(exc)
         if problem is None:
             n_passed += 1
             continue
@@ -234,12 +412,14 @@ def run(name: str, student, cases: list[Case], *, call: Callable | None = None,
             lines.append(block("expected", case.expected))
             if have_answer:
                 try:
-                    shown = case.show(answer)
-                except Exception:
-                    shown = repr(answer)
+                    with _deadline(2.0):
+                        shown = _clip(case.show(answer), MAX_SHOWN)
+                except (_TookTooLong, Exception, SystemExit):  # noqa: BLE001
+                    shown = safe_repr(answer)
                 lines.append(block("your answer", shown))
-            lines.append(block("problem", problem))
+            lines.append(block("problem", _clip(problem, 1000)))
             failure, fail_case, fail_answer = "\n".join(lines), case, (answer if have_answer else None)
+            failure = _clip(failure, MAX_REPORT)
     if failure is None:
         text = f"{name}: all {n} cases passed. Well done!" if n > 1 else f"{name}: the case passed. Well done!"
         status = "passed"
@@ -249,8 +429,9 @@ def run(name: str, student, cases: list[Case], *, call: Callable | None = None,
     print(text)
     if failure is not None and draw and fail_case.draw is not None:
         try:
-            fail_case.draw(fail_answer)
-        except Exception:
+            with _deadline(5.0):
+                fail_case.draw(fail_answer)
+        except (_TookTooLong, Exception):  # noqa: BLE001
             pass  # a drawing is a bonus; never let it hide the report
     return CheckReport(name, n_passed, n, failure, status, text)
 

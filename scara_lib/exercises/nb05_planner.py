@@ -1,7 +1,9 @@
 """Self-checks of notebook 05 (the dual-grid planner, Steps 1-7).
 
-:func:`check_crossover_band`, :func:`check_elbow_goal`, :func:`check_fewest_switches`,
-and :func:`example_switch_problem`, the small problem exercise 05-3 starts from.
+:func:`check_crossover_band` (exercise 05-1), :func:`check_elbow_goal` (05-2),
+:func:`check_dual_fill` (05-3, the dual fill of Steps 1-6) and
+:func:`check_fewest_switches` (05-4, Step 7); :func:`example_dual_fill_problem` and
+:func:`example_switch_problem` are the small problems exercises 05-3 and 05-4 start from.
 States and waypoints are ``(f, c, h, T)`` throughout, ``T`` the elbow
 (:class:`~scara_lib.kinematics.Elbow`, equal to the plain integer 1 or 2).
 """
@@ -17,7 +19,8 @@ from ..planner import backtrack, crossover_mask, dual_fill, plan
 from ._report import (BadAnswer, Case, CheckReport, as_cells, block, fmt_cell, fmt_cells, fmt_matrix, inside,
                       report_not_set, run)
 
-__all__ = ["check_crossover_band", "check_elbow_goal", "check_fewest_switches", "example_switch_problem"]
+__all__ = ["check_crossover_band", "check_elbow_goal", "check_dual_fill", "check_fewest_switches",
+           "example_dual_fill_problem", "example_switch_problem"]
 
 
 def check_crossover_band(student_fn, *, band_deg: float = 10.0, draw: bool = True) -> CheckReport:
@@ -135,7 +138,7 @@ def _switch_problems(seed: int, n: int):
 
 
 def example_switch_problem():
-    """A small problem for exercise 05-3: ``(dist, cross, start, goal)``.
+    """A small problem for exercise 05-4: ``(dist, cross, start, goal)``.
 
     A 1 x 9 x 1 corridor: matrix 1 is blocked at column 4, crossings at columns
     1, 2, 6, 7.  The start is ``(f, c, h, T) = (0, 0, 0, Elbow.ONE)``, the goal (0, 8, 0).
@@ -189,7 +192,7 @@ def _switch_path_problem(dist, cross, start, goal, path, best) -> str | None:
 
 
 def check_fewest_switches(student_fn, *, draw: bool = True) -> CheckReport:
-    """Exercise 05-3: ``fewest_switches_path(dist, cross, start, goal)``, Step 7 with fewest switches.
+    """Exercise 05-4: ``fewest_switches_path(dist, cross, start, goal)``, Step 7 with fewest switches.
 
     ``dist`` (2, F, C, H): the steps of the dual fill in matrix 1 (``dist[0]``) and
     matrix 2 (``dist[1]``), -1 where not reached; ``cross`` (F, C): the columns in the
@@ -217,3 +220,189 @@ def check_fewest_switches(student_fn, *, draw: bool = True) -> CheckReport:
                           f"for example\n{fmt_cells(ref, 40)}", verify,
                           show=lambda a: fmt_cells(as_cells(a, 4), 40)))
     return run("check_fewest_switches", student_fn, cases, draw=draw)
+
+
+# ====================================================================== exercise 05-3: the dual fill
+def example_dual_fill_problem():
+    """A small problem for exercise 05-3: ``(free, cross, start, goal)``.
+
+    A 1 x 5 x 1 corridor: matrix 1 is blocked at column 2, the crossover band holds
+    columns 1 and 3; the start is ``(f, c, h, T) = (0, 0, 0, 1)``, the goal (0, 4, 0).
+    The robot must go over to matrix 2 at column 1 and can come back at column 3.
+
+    Examples
+    --------
+    >>> free, cross, start, goal = example_dual_fill_problem()
+    >>> free.shape, cross.shape, start, goal
+    ((2, 1, 5, 1), (1, 5, 1), (0, 0, 0, 1), (0, 4, 0))
+    """
+    free = np.ones((2, 1, 5, 1), dtype=bool)
+    free[0, 0, 2, 0] = False
+    cross = np.zeros((1, 5, 1), dtype=bool)
+    cross[0, [1, 3], 0] = True
+    return free, cross, (0, 0, 0, 1), (0, 4, 0)
+
+
+def _fill_problems(seed: int, n_random: int):
+    """The cases of :func:`check_dual_fill`: (label, free, cross, start, goal, shown).
+
+    ``start = (f, c, h, T)`` with ``T`` a plain 1 / 2, ``goal = (f, c, h)``; ``shown``
+    False for a case too big to print its matrices in the report.
+    """
+    out = []
+    free, cross, start, goal = example_dual_fill_problem()
+    out.append(("the corridor of the example (matrix 1 blocked at column 2)", free, cross, start, goal, True))
+    # an open 4 x 5 x 1 slab with the goal reached in the middle of a level: finish that level
+    free = np.ones((2, 4, 5, 1), dtype=bool)
+    free[1] = False
+    out.append(("an open slab, one matrix only (finish the goal's level)", free, np.zeros((4, 5, 1), bool),
+                (0, 0, 0, 1), (2, 2, 0), True))
+    # the goal free only in matrix 2; the band's cells in matrix 2 half blocked
+    free = np.ones((2, 3, 6, 2), dtype=bool)
+    free[0, :, 5, :] = False                      # matrix 1 cannot reach column 5
+    free[1, 0, :, :] = False
+    cross = np.zeros((3, 6, 2), dtype=bool)
+    cross[:, 1, :] = True                         # in the band, but matrix 2 blocked at f = 0
+    cross[0, 3, :] = True                         # matrix 2 is not free there: no crossing
+    out.append(("the goal free in matrix 2 only; band cells blocked in matrix 2", free, cross,
+                (0, 0, 0, 1), (2, 5, 1), True))
+    # a start with solution 2; the start cell in the band (the start is not cross-marked)
+    free = np.ones((2, 2, 4, 1), dtype=bool)
+    free[1, :, 2, :] = False
+    cross = np.zeros((2, 4, 1), dtype=bool)
+    cross[0, 0, 0] = cross[1, 1, 0] = True
+    out.append(("a start with solution 2, standing in the band", free, cross, (0, 0, 0, 2), (1, 3, 0), True))
+    # the goal walled off: never reached
+    free = np.ones((2, 3, 5, 1), dtype=bool)
+    free[:, :, 3, :] = False
+    cross = np.zeros((3, 5, 1), dtype=bool)
+    cross[1, 1, 0] = True
+    out.append(("the goal walled off in both matrices (never reached)", free, cross, (0, 0, 0, 1), (1, 4, 0), True))
+    # the real masks of a small planning problem
+    from ..collision import collision_masks, column_ik
+    from ..grid import discretize
+    import dataclasses
+    robot, scene = load_robot("paper_scara"), dataclasses.replace(load_scene("fig15_elbow_change"), cell_size=0.06)
+    ws = discretize(robot, scene)
+    ik = column_ik(robot, ws.grid)
+    both = (ik.reason == IKReason.OK).all(axis=0)
+    band = crossover_mask(np.where(np.isnan(ik.theta2[0]), 0.0, ik.theta2[0]), 10.0) & both
+    free = collision_masks(robot, ws.grid, ws.obstacles, ik=ik)
+    cross = np.broadcast_to(band[..., None], ws.grid.shape).copy()
+    start = tuple(int(v) for v in ws.start_cell) + (int(ws.start_elbow),)
+    out.append((f"the masks of scene 'fig15_elbow_change' at 6 cm cells, grid {ws.grid.shape}",
+                free, cross, start, tuple(int(v) for v in ws.goal_cell), False))
+    # seeded random problems
+    rng = np.random.default_rng(seed)
+    while len(out) < 6 + n_random:
+        F, C, H = int(rng.integers(2, 6)), int(rng.integers(3, 7)), int(rng.integers(1, 3))
+        free = rng.random((2, F, C, H)) > rng.uniform(0.1, 0.4)
+        cross = rng.random((F, C, H)) < rng.uniform(0.1, 0.4)
+        T = int(rng.integers(1, 3))
+        fs = np.argwhere(free[T - 1])
+        if len(fs) < 2:
+            continue
+        s = tuple(int(v) for v in fs[rng.integers(len(fs))])
+        g = tuple(int(v) for v in (rng.integers(F), rng.integers(C), rng.integers(H)))
+        if g == s:
+            continue
+        out.append((f"random problem {len(out) - 5} (seed {seed})", free, cross, (*s, T), g, True))
+    return out
+
+
+def _state(k, f, c, h) -> str:
+    """A state of the two matrices as (f, c, h, T)."""
+    return fmt_cell((f, c, h, k + 1))
+
+
+def _fill_problem(exp_dist, exp_it, answer) -> str | None:
+    """Why ``answer`` = (dist, iterations) differs from the library's fill (None if it does not)."""
+    try:
+        dist, it = answer
+    except (TypeError, ValueError):
+        raise BadAnswer("return two things: the filled matrices (2, F, C, H) and the iteration count "
+                        "(None when the goal is not reached)") from None
+    dist = np.asarray(dist)
+    if dist.shape != exp_dist.shape:
+        raise BadAnswer(f"your matrices have shape {dist.shape}, expected {exp_dist.shape} (2, F, C, H): "
+                        "dist[0] for matrix 1, dist[1] for matrix 2")
+    if not (np.issubdtype(dist.dtype, np.integer) or np.issubdtype(dist.dtype, np.floating)) \
+            or not np.all(np.isfinite(dist)) or not np.all(dist == np.round(dist)):
+        raise BadAnswer("your matrices should hold integers (-1 where a state is never reached)")
+    if it is not None and (isinstance(it, bool) or not isinstance(it, (int, np.integer))):
+        raise BadAnswer(f"the iteration count should be an integer or None, got {it!r}")
+    diff = np.argwhere(dist != exp_dist)
+    if len(diff):
+        k, f, c, h = (int(v) for v in diff[0])
+        got, want = int(dist[k, f, c, h]), int(exp_dist[k, f, c, h])
+        where = ", ".join(_state(*d) for d in diff[:8]) + (f", ... ({len(diff)} states)" if len(diff) > 8 else "")
+        text = (f"{len(diff)} state{'s' if len(diff) != 1 else ''} (f, c, h, T) differ, e.g. {_state(k, f, c, h)} "
+                f"holds {got} instead of {want}; all differing: {where}")
+        top = int(exp_dist.max())
+        if exp_it is not None and np.all(dist[diff[:, 0], diff[:, 1], diff[:, 2], diff[:, 3]] == -1) \
+                and np.all(exp_dist[tuple(diff.T)] == top):
+            text += (f". The states missing all hold {top}, the goal's level: finish that whole level "
+                     "before you stop (the finish-the-level rule)")
+        elif exp_it is not None and np.any(dist > top):
+            text += f". Values above {top}: stop once the goal's level {top} is finished"
+        return text
+    if (it is None) != (exp_it is None) or (it is not None and int(it) != exp_it):
+        return f"the matrices are right but the iteration count is {it!r}, expected {exp_it!r}"
+    return None
+
+
+def check_dual_fill(student_fn, *, draw: bool = True) -> CheckReport:
+    """Exercise 05-3: ``dual_fill(free, cross, start, goal)``, Steps 1-6 of the paper.
+
+    Parameters of the student's function
+    ------------------------------------
+    free : ndarray of bool, (2, F, C, H)
+        ``free[0]`` where solution 1 can be (matrix 1), ``free[1]`` solution 2.
+    cross : ndarray of bool, (F, C, H)
+        The cells in the crossover band.
+    start : (f, c, h, T)
+        The start cell and its elbow ``T`` (1 or 2).
+    goal : (f, c, h)
+
+    It returns ``(dist, iterations)``: ``dist`` (2, F, C, H) integers, the level at
+    which each state (cell, matrix) is first marked, -1 where never; ``iterations``
+    the level at which the goal is marked in either matrix, None if never.  The
+    rules are those of :func:`scara_lib.planner.dual_fill` (the reference): the
+    start holds 0 in its own matrix only (it is not cross-marked); level ``v + 1``
+    marks every free, unmarked face neighbour (in the same matrix) of the states of
+    level ``v``, then, for every state just marked in a band cell, the same cell
+    in the other matrix when it is free there and unmarked; the goal keeps the
+    value it arrives with; the level in which the goal is marked is finished, then
+    the fill stops.
+    """
+    cases = []
+    for label, free, cross, start, goal, shown in _fill_problems(505, 10):
+        exp_dist, exp_it, _ = dual_fill(free, cross, start[3], start[:3], goal)
+        if shown:
+            inputs = [("free[0] (matrix 1, 1 = free)", fmt_matrix(free[0].astype(int))),
+                      ("free[1] (matrix 2, 1 = free)", fmt_matrix(free[1].astype(int))),
+                      ("cross (1 = in the band)", fmt_matrix(cross.astype(int)))]
+            expected = (f"iterations = {exp_it!r}\ndist[0] (matrix 1):\n{fmt_matrix(exp_dist[0])}\n"
+                        f"dist[1] (matrix 2):\n{fmt_matrix(exp_dist[1])}")
+        else:
+            inputs = [("free, cross", f"the collision masks and crossover band of {label}; "
+                                      f"{int(free[0].sum())} / {int(free[1].sum())} free cells, "
+                                      f"{int(cross.sum())} band cells")]
+            expected = (f"iterations = {exp_it!r}; {int((exp_dist[0] >= 0).sum())} / "
+                        f"{int((exp_dist[1] >= 0).sum())} states reached in matrix 1 / 2")
+        inputs.append(("start (f, c, h, T), goal (f, c, h)", f"{fmt_cell(start)}, {fmt_cell(goal)}"))
+
+        def verify(ans, exp_dist=exp_dist, exp_it=exp_it):
+            return _fill_problem(exp_dist, exp_it, ans)
+
+        def show(ans, shown=shown):
+            dist, it = ans
+            dist = np.asarray(dist)
+            if not shown:
+                return (f"iterations = {it!r}; {int((dist[0] >= 0).sum())} / {int((dist[1] >= 0).sum())} "
+                        "states reached in matrix 1 / 2")
+            return (f"iterations = {it!r}\ndist[0] (matrix 1):\n{fmt_matrix(dist[0])}\n"
+                    f"dist[1] (matrix 2):\n{fmt_matrix(dist[1])}")
+
+        cases.append(Case(label, (free, cross, start, goal), inputs, expected, verify, show=show))
+    return run("check_dual_fill", student_fn, cases, draw=draw)

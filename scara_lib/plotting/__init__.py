@@ -8,4 +8,5 @@ from .grids import (CODE_COLORS, draw_boxes, draw_cell_mask, draw_footprint, dra
                     draw_path_arrows, draw_walls)
 from .planner import *  # noqa: F401,F403  (notebooks 04-05: matrices, occupied cells, paths)
 from .real_arm import *  # noqa: F401,F403  (notebook 06: the real arm against the real boxes)
+from .workspace import *  # noqa: F401,F403  (notebook 04: frame e, the matrix, the test of one cell)
 from . import palette  # noqa: F401  (one colour, one meaning, in every notebook)

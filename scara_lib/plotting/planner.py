@@ -11,15 +11,19 @@ draw_matrices_fig12    the two matrices of Fig. 12 (obstacles, start, goal), 3-D
 draw_occupied_cells    the cells the links occupy for one cell and one solution
 draw_path_3d           Fig. 14: the path, solution 1 and solution 2 segments told apart
 draw_path_top          the same path seen from above, with the crossover cells
+label_boxes_top        the boxes' names and heights beside their footprints, not overlapping
 draw_joint_trajectory  θ1, θ2 (degrees) and d against time, elbow changes marked
 animate_path           a FuncAnimation of the arm moving along the path
 
 Colours
 -------
-``palette="colorblind"`` (default) draws solution 1 in Okabe-Ito blue with a
-solid line and solution 2 in Okabe-Ito vermillion with a dashed line, so the
-two stay apart in any colour-vision deficiency and in grey print;
-``palette="paper"`` uses the paper's green / red (still solid / dashed).
+The course's palette (:mod:`scara_lib.plotting.palette`): ``palette="colorblind"``
+(default) draws solution 1 in Okabe-Ito blue with a solid line and solution 2 in
+Okabe-Ito vermillion with a dashed line, so the two stay apart in any
+colour-vision deficiency and in grey print; ``palette="paper"`` uses the paper's
+green / red (still solid / dashed).  Whatever the palette: the start is black
+(its pose light grey, ``GHOST``), the goal a yellow star, obstacles dark grey,
+the crossover band green, step counts the "Blues" map.
 """
 from __future__ import annotations
 
@@ -27,24 +31,98 @@ from __future__ import annotations
 import numpy as np
 import matplotlib.pyplot as plt
 from matplotlib.animation import FuncAnimation
+from matplotlib.cm import ScalarMappable
+from matplotlib.colors import BoundaryNorm, ListedColormap, to_rgb
 from matplotlib.lines import Line2D
+
+from . import palette as _PAL
 
 from ..planner import joint_trajectory
 from .robot import (_axes2d, _axes3d, _frame0_axes_3d, _is_3d, _set_equal_3d, draw_boxes_3d, draw_boxes_top, draw_robot,
                     draw_robot_top)
 
 __all__ = ["PALETTES", "draw_matrices_fig12", "draw_occupied_cells", "draw_path_3d", "draw_path_top",
-           "draw_joint_trajectory", "animate_path"]
+           "draw_joint_trajectory", "animate_path", "label_boxes_top"]
 
 #: line styles of solution 1 and solution 2 per palette: (colour, linestyle)
 PALETTES = {
-    "colorblind": {1: ("#0072B2", "-"), 2: ("#D55E00", "--")},    # Okabe-Ito blue, vermillion
+    "colorblind": dict(_PAL.ELBOW_STYLE),                          # Okabe-Ito blue, vermillion
     "paper": {1: ("#2ca02c", "-"), 2: ("#d62728", "--")},         # the paper's green, red
 }
-#: Fig. 11/12 colours: obstacles, start, goal
-OBSTACLE_COLOR, START_COLOR, GOAL_COLOR = "k", "#d62728", "#2ca02c"
-#: link colours in the occupancy drawing
-LINK_COLORS = {"link1": "#0072B2", "link2": "#009E73", "link3": "#CC79A7"}
+#: Fig. 11/12 colours (the course palette): obstacles, start, goal
+OBSTACLE_COLOR, START_COLOR, GOAL_COLOR = _PAL.OBSTACLE, _PAL.START, _PAL.GOAL
+#: marker of each link's cells in the occupancy drawing (all in the elbow's colour)
+LINK_MARKERS = {"link1": "s", "link2": "o", "link3": "^"}
+
+
+def _wave_cmap(vmax):
+    """The "Blues" map from a light blue up (white stays for unreached cells), one colour per step."""
+    base = plt.get_cmap(_PAL.WAVE_CMAP)
+    n = max(int(vmax), 1)
+    cmap = ListedColormap(base(np.linspace(0.18, 1.0, n)))
+    norm = BoundaryNorm(np.arange(0.5, n + 1.5), n)
+    return cmap, norm
+
+
+def label_boxes_top(ax, boxes, *, avoid=(), heights=True, fontsize=8):
+    """Write each box's name (and its top's height) beside its footprint, seen from above.
+
+    Each label goes above, below, right or left of its box (eight places),
+    wherever it covers the fewest other labels, boxes and ``avoid`` points
+    ((n, 2): the first one, e.g. the goal, never if it can; the others, e.g.
+    the path, as few as it can).  Call it after the axes' limits are set.
+
+    Returns
+    -------
+    list of artists
+    """
+    ax.apply_aspect()
+    (x0, x1), (y0, y1) = ax.get_xlim(), ax.get_ylim()
+    bb = ax.get_window_extent()
+    sx, sy = (x1 - x0) / max(bb.width, 1), (y1 - y0) / max(bb.height, 1)    # data units per pixel
+    px = ax.figure.dpi / 72.0 * fontsize
+    gm = 9 * ax.figure.dpi / 72.0 * max(sx, sy)
+    rects = [(b.lo[0], b.lo[1], b.hi[0], b.hi[1]) for b in boxes]
+    pts = np.asarray(avoid, float).reshape(-1, 2) if len(avoid) else np.zeros((0, 2))
+    placed, artists = [], []
+
+    def overlap(a, b):
+        return max(0.0, min(a[2], b[2]) - max(a[0], b[0])) * max(0.0, min(a[3], b[3]) - max(a[1], b[1]))
+
+    for i, b in enumerate(boxes):
+        name = getattr(b, "name", "")
+        if not name:
+            continue
+        text = f"{name}, top {b.hi[2]:.2f} m" if heights else name
+        w, h = 0.56 * px * len(text) * sx, 1.25 * px * sy
+        lo, hi = b.lo, b.hi
+        cx, cy, g = (lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, 0.008
+        cands = [(cx - w / 2, hi[1] + g, "center", "bottom"), (cx - w / 2, lo[1] - g - h, "center", "top"),
+                 (hi[0] + g, cy - h / 2, "left", "center"), (lo[0] - g - w, cy - h / 2, "right", "center"),
+                 (lo[0], hi[1] + g, "left", "bottom"), (hi[0] - w, hi[1] + g, "right", "bottom"),
+                 (lo[0], lo[1] - g - h, "left", "top"), (hi[0] - w, lo[1] - g - h, "right", "top")]
+        best = None
+        for order, (lx, ly, ha, va) in enumerate(cands):
+            r = (lx, ly, lx + w, ly + h)
+            area = w * h
+            cost = sum(overlap(r, q) for q in placed) * 4 + sum(overlap(r, q) for j, q in enumerate(rects) if j != i)
+            # the first avoid point (the goal, a star about 9 points across) must never be covered;
+            # the others (the path) preferably not
+            m = np.where(np.arange(len(pts)) == 0, gm, g)[:, None] if len(pts) else np.zeros((0, 1))
+            inside = np.all((pts > np.array(r[:2]) - m) & (pts < np.array(r[2:]) + m), axis=1)
+            cost += (3.0 * inside[:1].sum() + 0.25 * inside[1:].sum()) * area
+            if r[0] < x0 or r[2] > x1 or r[1] < y0 or r[3] > y1:
+                cost += 2.0 * area
+            cost += order * 1e-6 * area
+            if best is None or cost < best[0]:
+                best = (cost, r, ha, va)
+        _, r, ha, va = best
+        placed.append(r)
+        x = {"center": (r[0] + r[2]) / 2, "left": r[0], "right": r[2]}[ha]
+        y = {"bottom": r[1], "top": r[3], "center": (r[1] + r[3]) / 2}[va]
+        artists.append(ax.text(x, y, text, fontsize=fontsize, ha=ha, va=va, zorder=12,
+                               bbox=dict(boxstyle="round,pad=0.15", fc="w", ec="none", alpha=0.75)))
+    return artists
 
 
 def _palette(name):
@@ -70,12 +148,14 @@ def _cell_points(grid, cells):
 
 
 # ---------------------------------------------------------------- Fig. 12
-def draw_matrices_fig12(workspace_or_result, *, layer=None, axes=None, values=False, max_obstacles=6000):
+def draw_matrices_fig12(workspace_or_result, *, layer=None, axes=None, values=False, max_obstacles=6000,
+                        show_cross=None, colorbar=None):
     """The two matrices of Fig. 12: (a) arrival solution 1, (b) arrival solution 2.
 
-    Cells are drawn at their indices, like the paper: obstacles (-1) black,
-    the start (-2, in its own solution's matrix only) red, the goal (-3, in
-    both) green.
+    Cells are drawn at their indices, like the paper (which draws obstacles
+    black, the start red and the goal green); here in the course palette:
+    obstacles (-1) dark grey, the start (-2, in its own solution's matrix
+    only) black, the goal (-3, in both) a yellow star.
 
     Parameters
     ----------
@@ -89,6 +169,12 @@ def draw_matrices_fig12(workspace_or_result, *, layer=None, axes=None, values=Fa
     max_obstacles : int
         In 3-D, draw at most this many obstacle cells (the ones on the
         obstacles' surfaces first), to keep the figure light.
+    show_cross : bool, optional
+        With a PlanResult and a ``layer``: outline the cells of the crossover
+        band (``result.cross``) in green.  Default: with ``values``.
+    colorbar : bool, optional
+        With ``values`` and a ``layer``: a colour bar of the step counts
+        ("Blues", light = early).  Default: with ``values``.
 
     Returns
     -------
@@ -111,23 +197,50 @@ def draw_matrices_fig12(workspace_or_result, *, layer=None, axes=None, values=Fa
         layer = int(layer)
         if not 0 <= layer < H:
             raise ValueError(f"layer must be in [0, {H - 1}], got {layer}")
-        vmax = max(1, int(M[..., layer].max()))
+        filled = values and res is not None
+        show_cross = filled if show_cross is None else (bool(show_cross) and res is not None)
+        colorbar = filled if colorbar is None else (bool(colorbar) and filled)
+        vmax = max(1, int(M.max()))
+        cmap, norm = _wave_cmap(vmax)
+        start_k = ws.start_elbow.index
         for k, ax in enumerate(axes):
             if _is_3d(ax):
                 raise ValueError("a layer is drawn on 2-D axes")
             S = M[k, :, :, layer]
             rgb = np.ones(S.shape + (3,))
-            if values and res is not None:
-                cm = plt.get_cmap("viridis")
+            if filled:
                 pos = S > 0
-                rgb[pos] = cm(S[pos] / vmax)[:, :3] * 0.7 + 0.3
-            for val, col in ((-1, (0, 0, 0)), (-2, (0.84, 0.15, 0.16)), (-3, (0.17, 0.63, 0.17))):
-                rgb[S == val] = col
+                rgb[pos] = cmap(norm(S[pos]))[:, :3]
+            rgb[S == -1] = to_rgb(OBSTACLE_COLOR)
             artists.append(ax.imshow(rgb, origin="upper", interpolation="nearest",
                                      extent=(-0.5, C - 0.5, F - 0.5, -0.5)))
+            handles = [Line2D([], [], marker="s", ls="", ms=8, color=OBSTACLE_COLOR, label="obstacle (−1)")]
+            if show_cross and np.any(res.cross):
+                cr = res.cross if res.cross.ndim == 2 else res.cross[:, :, layer]
+                ff, cc = np.nonzero(cr)
+                artists.append(ax.scatter(cc, ff, s=22, marker="s", facecolors="none", edgecolors=_PAL.CROSSOVER,
+                                          linewidths=1.3, zorder=4))
+                handles.append(Line2D([], [], marker="s", ls="", ms=7, mfc="none", mec=_PAL.CROSSOVER, mew=1.3,
+                                      label="crossover band"))
+            s = ws.start_cell
+            if k == start_k and int(s[2]) == layer:
+                artists.append(ax.scatter([s[1]], [s[0]], s=45, marker="o", c=START_COLOR, zorder=6))
+                handles.append(Line2D([], [], marker="o", ls="", color=START_COLOR, label="start (−2)"))
+            g = ws.goal_cell
+            if int(g[2]) == layer:
+                artists.append(ax.scatter([g[1]], [g[0]], s=160, marker="*", c=GOAL_COLOR, edgecolors="k",
+                                          linewidths=0.8, zorder=7))
+                handles.append(Line2D([], [], marker="*", ls="", ms=11, color=GOAL_COLOR, mec="k",
+                                      label="goal (−3)" if not filled else "goal"))
             ax.set_xlabel("column c (along $y_e$ = +x0)")
             ax.set_ylabel("row f (along $x_e$ = −y0)")
             artists.append(ax.set_title(f"({'ab'[k]}) solution {k + 1}, layer h = {layer}", fontsize=10))
+            artists.append(ax.legend(handles=handles, loc="lower left", fontsize=7, framealpha=0.9))
+        if colorbar:
+            cb = axes[0].figure.colorbar(ScalarMappable(norm=norm, cmap=cmap), ax=axes, shrink=0.85, pad=0.02,
+                                         ticks=np.unique(np.linspace(1, vmax, min(vmax, 8)).round().astype(int)))
+            cb.set_label("steps from the start (value of the cell)")
+            artists.append(cb.ax)
     else:
         obst = ws.obstacles
         # surface cells of the obstacles first (interior cells are hidden anyway)
@@ -144,10 +257,11 @@ def draw_matrices_fig12(workspace_or_result, *, layer=None, axes=None, values=Fa
                 raise ValueError("the 3-D view needs 3-D axes (or give a layer)")
             artists.append(ax.scatter(surf[:, 0], surf[:, 1], surf[:, 2], s=4, c=OBSTACLE_COLOR,
                                       marker="s", alpha=0.35, depthshade=False, label="obstacle (−1)"))
-            for val, col, mk, lab in ((-2, START_COLOR, "o", "start (−2)"), (-3, GOAL_COLOR, "o", "goal (−3)")):
-                P = np.argwhere(M[k] == val)
-                if len(P):
-                    artists.append(ax.scatter(P[:, 0], P[:, 1], P[:, 2], s=90, c=col, marker=mk,
+            for val, col, mk, sz, lab in ((-2, START_COLOR, "o", 90, "start (−2)"),
+                                          (-3, GOAL_COLOR, "*", 260, "goal (−3)")):
+                Q = np.argwhere(M[k] == val)
+                if len(Q):
+                    artists.append(ax.scatter(Q[:, 0], Q[:, 1], Q[:, 2], s=sz, c=col, marker=mk,
                                               edgecolors="k", depthshade=False, label=lab, zorder=10))
             ax.set_xlim(0, F - 1)
             ax.set_ylim(0, C - 1)
@@ -176,10 +290,13 @@ def draw_occupied_cells(robot, grid, obstacles, occupancy, *, ax=None, near=0.12
         this function only draws it.
 
     Notes
-    -----  Each link's cells are small squares in its colour; the
-    ones on an obstacle or outside the matrix are red crosses; obstacle cells
-    within ``near`` metres of the arm are grey; the arm itself is drawn over
-    them.  Frame-0 coordinates.
+    -----
+    The arm and its links' cells are drawn in the elbow's colour (blue for
+    solution 1, vermillion for solution 2), one marker per link (link 1
+    squares, link 2 circles, link 3 triangles); the cells on an obstacle or
+    outside the matrix are orange crosses; obstacle cells within ``near``
+    metres of the arm are dark grey; the tested cell's centre is a white
+    square.  Frame-0 coordinates.
 
     Returns
     -------
@@ -187,36 +304,37 @@ def draw_occupied_cells(robot, grid, obstacles, occupancy, *, ax=None, near=0.12
     """
     ax = _axes3d(ax)
     occ = occupancy
+    colour = _PAL.ELBOW_STYLE[int(occ.elbow)][0]
     artists = []
     pts_all = [occ.point]
     for name, cells in occ.cells.items():
-        P = _cell_points(grid, cells)
-        pts_all.append(P)
+        Q = _cell_points(grid, cells)
+        pts_all.append(Q)
         hit = occ.hits[name]
         if np.any(~hit):
-            artists.append(ax.scatter(*P[~hit].T, s=10, marker="s", c=LINK_COLORS.get(name, "C0"),
+            artists.append(ax.scatter(*Q[~hit].T, s=10, marker=LINK_MARKERS.get(name, "s"), c=colour,
                                       alpha=0.5, depthshade=False, label=f"{name} cells"))
         if np.any(hit):
-            artists.append(ax.scatter(*P[hit].T, s=40, marker="x", c="#d62728", depthshade=False,
+            artists.append(ax.scatter(*Q[hit].T, s=40, marker="x", c=_PAL.WARN, linewidths=2, depthshade=False,
                                       label=f"{name} on obstacle / outside", zorder=8))
-    P = np.concatenate([p.reshape(-1, 3) for p in pts_all])
-    lo, hi = P.min(axis=0) - near, P.max(axis=0) + near
+    Q = np.concatenate([p.reshape(-1, 3) for p in pts_all])
+    lo, hi = Q.min(axis=0) - near, Q.max(axis=0) + near
     ob = np.argwhere(obstacles)
     if len(ob):
         Q = _cell_points(grid, ob)
         keep = np.all((Q >= lo) & (Q <= hi), axis=1)
         if np.any(keep):
-            artists.append(ax.scatter(*Q[keep].T, s=6, marker="s", c="0.45", alpha=0.25,
+            artists.append(ax.scatter(*Q[keep].T, s=6, marker="s", c=OBSTACLE_COLOR, alpha=0.25,
                                       depthshade=False, label="obstacle cells"))
     if occ.q is not None:
-        artists += draw_robot(robot, *occ.q, ax=ax, color="0.15", alpha=0.6)
-    artists.append(ax.scatter(*occ.point, s=80, marker="*", c="gold", edgecolors="k", depthshade=False,
+        artists += draw_robot(robot, *occ.q, ax=ax, color=colour, alpha=0.6)
+    artists.append(ax.scatter(*occ.point, s=70, marker="s", c="w", edgecolors="k", depthshade=False,
                               zorder=9, label=f"cell {occ.cell}"))
     lo[2] = min(lo[2], 0.0)
     _frame0_axes_3d(ax, lo, hi, (28, -60))
     if title:
         ok = occ.free
-        artists.append(ax.set_title(occ.describe(), fontsize=9, color="k" if ok else "#d62728"))
+        artists.append(ax.set_title(occ.describe() if ok else "✗ " + occ.describe(), fontsize=9, color="k"))
     artists.append(ax.legend(loc="upper left", fontsize=7))
     return artists
 
@@ -241,8 +359,8 @@ def _segments(result):
 def _path_handles(pal, result):
     h = [Line2D([], [], color=pal[1][0], ls=pal[1][1], lw=2.5, label="arrival solution 1"),
          Line2D([], [], color=pal[2][0], ls=pal[2][1], lw=2.5, label="arrival solution 2"),
-         Line2D([], [], marker="o", ls="", color="w", mec="k", label="start"),
-         Line2D([], [], marker="*", ls="", ms=13, color="gold", mec="k", label="goal")]
+         Line2D([], [], marker="o", ls="", color=START_COLOR, label="start"),
+         Line2D([], [], marker="*", ls="", ms=13, color=GOAL_COLOR, mec="k", label="goal")]
     if result.switches:
         h.append(Line2D([], [], marker="D", ls="", color="w", mec="k", label="elbow change"))
     return h
@@ -255,7 +373,8 @@ def draw_path_3d(result, *, ax=None, palette="colorblind", obstacles=None, robot
     Segments travelled with arrival solution 1 and 2 in two colours and two
     line styles (see ``palette``), the start a circle, the goal an asterisk,
     elbow changes diamonds, the obstacles' boxes (``obstacles``: a sequence
-    of Box, e.g. ``scene.obstacles``) and, with ``robot``, the arm at the start.
+    of Box, e.g. ``scene.obstacles``, dark grey) and, with ``robot``, the arm
+    at the start (light grey, ``GHOST``: a reference pose).
 
     Returns
     -------
@@ -265,9 +384,9 @@ def draw_path_3d(result, *, ax=None, palette="colorblind", obstacles=None, robot
     pal = _palette(palette)
     artists = []
     if obstacles:
-        artists += draw_boxes_3d(obstacles, ax=ax)
+        artists += draw_boxes_3d(obstacles, ax=ax, color=OBSTACLE_COLOR)
     if robot is not None and len(result.joints):
-        artists += draw_robot(robot, *result.joints[0], ax=ax, color="0.55", alpha=0.6)
+        artists += draw_robot(robot, *result.joints[0], ax=ax, color=_PAL.GHOST, alpha=0.8)
     for T, P in _segments(result):
         col, ls = pal[T]
         (ln,) = ax.plot(*P.T, color=col, ls=ls, lw=lw, marker=".", ms=4)
@@ -275,27 +394,31 @@ def draw_path_3d(result, *, ax=None, palette="colorblind", obstacles=None, robot
     g = np.asarray(result.workspace.goal, float)
     if len(result.points):
         s = result.points[0]
-        artists.append(ax.scatter(*s, s=60, marker="o", c="w", edgecolors="k", depthshade=False, zorder=9))
+        artists.append(ax.scatter(*s, s=60, marker="o", c=START_COLOR, depthshade=False, zorder=9))
         sw = np.flatnonzero(np.diff(result.cells[:, 3]) != 0) + 1
         if sw.size:
             artists.append(ax.scatter(*result.points[sw].T, s=70, marker="D", c="w", edgecolors="k",
                                       depthshade=False, zorder=9))
-    artists.append(ax.scatter(*g, s=260, marker="*", c="gold", edgecolors="k", depthshade=False, zorder=10))
+    artists.append(ax.scatter(*g, s=260, marker="*", c=GOAL_COLOR, edgecolors="k", depthshade=False, zorder=10))
     grid = result.grid
     R = max(abs(grid.c1), abs(grid.c2))
     _frame0_axes_3d(ax, (-R, -R, 0.0), (R, R, max(grid.z_max, 0.1)), view)
+    ax.set_box_aspect(ax._box_aspect, zoom=0.9)           # room for the z label at the right
     artists.append(ax.legend(handles=_path_handles(pal, result), loc="upper left", fontsize=8))
     return artists
 
 
 def draw_path_top(result, *, ax=None, palette="colorblind", obstacles=None, robot=None, show_cross=True,
-                  lw=2.5, legend=True):
+                  lw=2.5, legend=True, labels=True):
     """The planned path seen from above (x0-y0), like :func:`draw_path_3d`.
 
     With ``show_cross`` the columns of the crossover band (``result.cross``:
-    both matrices linked, the elbow can change there) are small black dots;
-    with ``robot`` the arm at the start (grey) and at the goal (light) are
-    drawn from above, and the reach circle.
+    both matrices linked, the elbow can change there) are small green dots;
+    with ``robot`` the arm at the start (light grey, ``GHOST``) and at the goal
+    (a light tint of its solution's colour) are drawn from above, and the reach
+    circle.  Boxes are dark grey and labelled with their name and the height
+    of their top (``labels``): seen from above, a link drawn across a box may
+    pass above it.
 
     Returns
     -------
@@ -306,54 +429,66 @@ def draw_path_top(result, *, ax=None, palette="colorblind", obstacles=None, robo
     grid = result.grid
     artists = []
     if obstacles:
-        artists += draw_boxes_top(obstacles, ax=ax)
+        artists += draw_boxes_top(obstacles, ax=ax, color=OBSTACLE_COLOR, alpha=0.6, labels=False)
     if robot is not None:
         R = robot.reach()[1]
         t = np.linspace(0, 2 * np.pi, 361)
         (ln,) = ax.plot(R * np.cos(t), R * np.sin(t), ":", color="0.4", lw=0.8)
         artists.append(ln)
         if len(result.joints):
-            artists += draw_robot_top(robot, *result.joints[0], ax=ax, color="0.6", alpha=0.35)
+            artists += draw_robot_top(robot, *result.joints[0], ax=ax, color=_PAL.GHOST, alpha=0.55)
             artists += draw_robot_top(robot, *result.joints[-1], ax=ax, color=pal[int(result.cells[-1, 3])][0],
                                       alpha=0.25)
     if show_cross and np.any(result.cross):
         y_f, x_c, _ = grid.axes_0()
         f, c = np.nonzero(result.cross)
-        artists.append(ax.scatter(x_c[c], y_f[f], s=10, c="k", marker="o", zorder=6,
+        artists.append(ax.scatter(x_c[c], y_f[f], s=12, c=_PAL.CROSSOVER, marker="o", zorder=6,
                                   label="crossover band"))
     for T, P in _segments(result):
         col, ls = pal[T]
         (ln,) = ax.plot(P[:, 0], P[:, 1], color=col, ls=ls, lw=lw, zorder=7)
         artists.append(ln)
     if len(result.points):
-        (s,) = ax.plot(*result.points[0, :2], "o", color="w", mec="k", ms=8, zorder=9)
+        (s,) = ax.plot(*result.points[0, :2], "o", color=START_COLOR, ms=8, zorder=9)
         artists.append(s)
         sw = np.flatnonzero(np.diff(result.cells[:, 3]) != 0) + 1
         if sw.size:
             (m,) = ax.plot(result.points[sw, 0], result.points[sw, 1], "D", color="w", mec="k", ms=8, zorder=9)
             artists.append(m)
     g = result.workspace.goal
-    (gs,) = ax.plot([g[0]], [g[1]], "*", color="gold", mec="k", ms=16, zorder=10)
+    (gs,) = ax.plot([g[0]], [g[1]], "*", color=GOAL_COLOR, mec="k", ms=16, zorder=10)
     artists.append(gs)
     ax.set_xlim(-grid.c1, grid.x_max)
     ax.set_ylim(grid.y_min, grid.c2)
     ax.set_aspect("equal")
     ax.set_xlabel("x0 (m)")
     ax.set_ylabel("y0 (m)")
+    if obstacles and labels:
+        avoid = [np.asarray(g[:2], float)]
+        if len(result.points):
+            avoid += list(result.points[:, :2])
+        if robot is not None and len(result.joints):
+            t = np.linspace(0.0, 1.0, 12)[:, None]
+            for q in (result.joints[0], result.joints[-1]):          # the start and goal poses drawn
+                for p0, p1, _ in robot.link_segments(*q).values():
+                    avoid += list((np.asarray(p0) + t * (np.asarray(p1) - np.asarray(p0)))[:, :2])
+        artists += label_boxes_top(ax, obstacles, avoid=np.array(avoid))
     if legend:
         h = _path_handles(pal, result)
         if show_cross and np.any(result.cross):
-            h.append(Line2D([], [], marker="o", ls="", ms=4, color="k", label="crossover band"))
+            h.append(Line2D([], [], marker="o", ls="", ms=4, color=_PAL.CROSSOVER, label="crossover band"))
         artists.append(ax.legend(handles=h, loc="lower left", fontsize=8))
     return artists
 
 
 # ---------------------------------------------------------------- joint trajectory
 def draw_joint_trajectory(result, *, axes=None, step_time=1.0, palette="colorblind"):
-    """θ1, θ2 (degrees) and d (metres) against time (:func:`scara_lib.planner.joint_trajectory`).
+    """θ1, θ2 (degrees) and d (metres) along the path (:func:`scara_lib.planner.joint_trajectory`).
 
     Waypoints are coloured by arrival solution; every elbow change is a
-    vertical dotted line on the three axes.
+    vertical dotted line on the three axes.  With the default ``step_time=1``
+    the horizontal axis is the waypoint index (one unit per cell move or elbow
+    change), not seconds: the waypoints carry no timing.
 
     Returns
     -------
@@ -385,7 +520,11 @@ def draw_joint_trajectory(result, *, axes=None, step_time=1.0, palette="colorbli
             artists.append(ax.axvline(t[i], color="k", ls=":", lw=1.2))
         ax.set_ylabel(lab)
         ax.grid(alpha=0.3)
-    axes[-1].set_xlabel(f"time (s, {step_time:g} s per cell move)")
+    if step_time == 1.0:
+        axes[-1].set_xlabel("waypoint index (one unit per cell move or elbow change; not seconds)")
+    else:
+        axes[-1].set_xlabel(f"time (s) if every cell move took {step_time:g} s (a uniform placeholder, "
+                            "not a timed trajectory)")
     if len(sw):
         axes[0].plot([], [], color="k", ls=":", label="elbow change")
     artists.append(axes[0].legend(loc="best", fontsize=8))
@@ -431,21 +570,21 @@ def animate_path(robot, scene, result, *, interval=150, max_frames=30, figsize=(
         ax3.cla()
         k = int(result.cells[i, 3])
         col = pal[k][0]
-        draw_boxes_top(scene.obstacles, ax=ax2, labels=False)
-        P = result.points
-        ax2.plot(P[:, 0], P[:, 1], color="0.7", lw=1)
-        ax2.plot(P[: i + 1, 0], P[: i + 1, 1], color=col, lw=2, ls=pal[k][1])
+        draw_boxes_top(scene.obstacles, ax=ax2, color=OBSTACLE_COLOR, alpha=0.6, labels=False)
+        Q = result.points
+        ax2.plot(Q[:, 0], Q[:, 1], color=_PAL.GHOST, lw=1)
+        ax2.plot(Q[: i + 1, 0], Q[: i + 1, 1], color=col, lw=2, ls=pal[k][1])
         draw_robot_top(robot, *result.joints[i], ax=ax2, color=col, alpha=0.5)
-        ax2.plot(*scene.goal[:2], "*", color="gold", mec="k", ms=13, zorder=10)
+        ax2.plot(*scene.goal[:2], "*", color=GOAL_COLOR, mec="k", ms=13, zorder=10)
         ax2.set_xlim(-R, R)
         ax2.set_ylim(-R, R)
         ax2.set_aspect("equal")
         ax2.set_title(f"waypoint {i}/{n - 1}, solution {k}", fontsize=9)
         ax2.tick_params(labelsize=7)
-        draw_boxes_3d(scene.obstacles, ax=ax3)
+        draw_boxes_3d(scene.obstacles, ax=ax3, color=OBSTACLE_COLOR)
         draw_robot(robot, *result.joints[i], ax=ax3, color=col, lw_per_metre=60)
-        ax3.plot(*P[: i + 1].T, color=col, lw=1.5)
-        ax3.scatter(*scene.goal, s=120, marker="*", c="gold", edgecolors="k", depthshade=False)
+        ax3.plot(*Q[: i + 1].T, color=col, lw=1.5)
+        ax3.scatter(*scene.goal, s=120, marker="*", c=GOAL_COLOR, edgecolors="k", depthshade=False)
         _set_equal_3d(ax3, (-R, -R, 0.0), (R, R, max(grid.z_max, 0.1)))
         ax3.set_proj_type("ortho")
         ax3.view_init(elev=25, azim=-55)

@@ -18,6 +18,12 @@ draw_swing_excursion    along that move: the end effector's distance from its ce
 draw_segment_clearance  certified clearance per path segment, several plans, zero and margin lines
 draw_joint_steps        max |Δθ1|, |Δθ2| of every path segment as bars (degrees)
 draw_worst_top          a plan from above with the arm drawn at its worst configuration
+
+Colours are the course palette (:mod:`scara_lib.plotting.palette`): the arm blue
+(solution 1) or vermillion (solution 2), boxes a light tint of the obstacle grey
+with the grid's obstacle cells dark grey on them, the cells a link occupies white
+dots, the worst link's axis and a collision orange, the end-effector trace
+reddish purple, the margin a dashed purple line.
 """
 from __future__ import annotations
 
@@ -27,15 +33,18 @@ import numpy as np
 from matplotlib.patches import Polygon, Rectangle
 
 from ..collision.cells import capsule_cells
-from .planner import PALETTES, draw_path_top
+from . import palette as _PAL
+from .planner import draw_path_top
 from .robot import _axes2d, draw_boxes_top, draw_robot_top
 
 __all__ = ["draw_link_in_box_top", "draw_link_in_box_side", "draw_elbow_swing", "draw_swing_excursion",
            "draw_segment_clearance",
            "draw_joint_steps", "draw_worst_top"]
 
-#: colours: the grid's obstacle cells, the link's occupied cells, the worst link
-OBSTACLE_CELL_COLOR, LINK_CELL_COLOR, WORST_COLOR = "0.15", "#009E73", "#D55E00"
+#: colours: the grid's obstacle cells, the link's occupied cells, the worst link / a collision
+OBSTACLE_CELL_COLOR, LINK_CELL_COLOR, WORST_COLOR = _PAL.OBSTACLE, _PAL.FREE, _PAL.WARN
+#: the boxes are light tints of the obstacle grey, so the cells and the arm drawn on them stay visible
+BOX_TINT = _PAL.region_colour(_PAL.OBSTACLE, 0.35)
 
 
 def _signed_point_box(p, lo, hi):
@@ -64,7 +73,7 @@ def _layer_of(grid, z):
 
 
 def draw_link_in_box_top(robot, q, boxes, *, ax=None, link="link2", box=None, grid=None,
-                         obstacle_cells=None, half_width=0.12, color="#0072B2"):
+                         obstacle_cells=None, half_width=0.12, color=_PAL.ELBOW1):
     """Zoomed top view of the arm at ``q`` = (θ1, θ2, d) next to (or in) a box.
 
     Parameters
@@ -80,7 +89,7 @@ def draw_link_in_box_top(robot, q, boxes, *, ax=None, link="link2", box=None, gr
         With ``obstacle_cells`` (F, C, H) bool (e.g. ``result.workspace.obstacles``):
         the obstacle cells of the layer at the link's height are drawn as dark
         squares, and the centres of the cells the link occupies (the paper's
-        cell-centre rule, :func:`scara_lib.collision.capsule_cells`) as dots.
+        cell-centre rule, :func:`scara_lib.collision.capsule_cells`) as white dots.
     half_width : float
         Half the side of the zoomed window, metres.
 
@@ -89,7 +98,7 @@ def draw_link_in_box_top(robot, q, boxes, *, ax=None, link="link2", box=None, gr
     list of artists
     """
     ax = _axes2d(ax)
-    artists = list(draw_boxes_top(boxes, ax=ax, labels=False))
+    artists = list(draw_boxes_top(boxes, ax=ax, color=BOX_TINT, alpha=1.0, labels=False))
     segs = robot.link_segments(*q)
     p0, p1, r = segs[link]
     if grid is not None and obstacle_cells is not None:
@@ -107,7 +116,7 @@ def draw_link_in_box_top(robot, q, boxes, *, ax=None, link="link2", box=None, gr
         artists.append(ax.scatter(pts[~hit, 0], pts[~hit, 1], s=14, c=LINK_CELL_COLOR, edgecolors="k",
                                   linewidths=0.4, zorder=11, label=f"cells {link} occupies (layer h = {h})"))
         if hit.any():
-            artists.append(ax.scatter(pts[hit, 0], pts[hit, 1], s=30, c="r", marker="s", zorder=12,
+            artists.append(ax.scatter(pts[hit, 0], pts[hit, 1], s=30, c=WORST_COLOR, marker="s", zorder=12,
                                       label="occupied obstacle cell"))
     artists += draw_robot_top(robot, *q, ax=ax, color=color, alpha=0.45)
     (ax_ln,) = ax.plot([p0[0], p1[0]], [p0[1], p1[1]], "-", color=WORST_COLOR, lw=1.5, zorder=10,
@@ -139,8 +148,8 @@ def draw_link_in_box_side(robot, q, box, *, ax=None, link="link2", grid=None, ob
     direction: the link as its capsule's outline, the box as a rectangle.  With
     ``grid`` and ``obstacle_cells`` the centres of the grid's obstacle cells
     lying within half a cell of that plane are dark squares and the centres of
-    the cells the link occupies (same slab) green dots: the paper's rule calls
-    the link in collision only if a green dot sits on a dark square.
+    the cells the link occupies (same slab) white dots: the paper's rule calls
+    the link in collision only if a white dot sits on a dark square.
 
     Returns
     -------
@@ -161,8 +170,8 @@ def draw_link_in_box_side(robot, q, box, *, ax=None, link="link2", grid=None, ob
     artists = []
     corners = np.array([[x, y, 0.0] for x in (box.lo[0], box.hi[0]) for y in (box.lo[1], box.hi[1])])
     cs = (corners - pc) @ d
-    rect = Rectangle((cs.min(), box.lo[2]), cs.max() - cs.min(), box.hi[2] - box.lo[2], facecolor="0.35",
-                     alpha=0.45, edgecolor="k", hatch="//", lw=0.8, zorder=2, label=box.name or "box")
+    rect = Rectangle((cs.min(), box.lo[2]), cs.max() - cs.min(), box.hi[2] - box.lo[2], facecolor=BOX_TINT,
+                     edgecolor="k", hatch="//", lw=0.8, zorder=2, label=box.name or "box")
     ax.add_patch(rect)
     artists.append(rect)
     (s0, z0), (s1, z1) = proj(p0), proj(p1)
@@ -178,7 +187,7 @@ def draw_link_in_box_side(robot, q, box, *, ax=None, link="link2", grid=None, ob
     else:
         outline = np.stack([s0 + r * np.cos(ang), z0 + r * np.sin(ang)], axis=-1)
 
-    poly = Polygon(outline, closed=True, facecolor="#0072B2", alpha=0.45, edgecolor="k", lw=0.8, zorder=4,
+    poly = Polygon(outline, closed=True, facecolor=_PAL.ELBOW1, alpha=0.45, edgecolor="k", lw=0.8, zorder=4,
                    label=f"{link}, radius {1000 * r:.0f} mm")
     ax.add_patch(poly)
     artists.append(poly)
@@ -212,8 +221,10 @@ def draw_elbow_swing(robot, q_a, q_b, *, ax=None, frames=8, grid=None, cell=None
                      half_width=None, n_trace=401):
     """One move executed by linear interpolation in joint space, from above.
 
-    ``frames`` arms (light to dark) at ``s = 0, 1/(frames - 1), ..., 1``, the
-    end effector's trace (``n_trace`` samples), the full-reach circle
+    ``frames`` arms (their links' axes, light to dark; the two ends also as
+    light capsules) at ``s = 0, 1/(frames - 1), ..., 1``, each in the colour
+    and line style of its elbow (blue solid θ2 >= 0, vermillion dashed θ2 < 0), the end
+    effector's trace (``n_trace`` samples, reddish purple), the full-reach circle
     ``r = a + c`` and, with ``grid`` and ``cell`` = (f, c, h), the end
     effector's cell (a square).  With ``center`` (x, y) and ``half_width`` the
     view is zoomed there.
@@ -227,12 +238,21 @@ def draw_elbow_swing(robot, q_a, q_b, *, ax=None, frames=8, grid=None, cell=None
     artists = []
     for k, s in enumerate(np.linspace(0.0, 1.0, frames)):
         q = q_a + s * (q_b - q_a)
-        alpha = 0.06 + 0.2 * k / max(frames - 1, 1)
-        artists += draw_robot_top(robot, *q, ax=ax, color="#0072B2", alpha=alpha, ee_color="tab:red")
+        colour, ls = _PAL.ELBOW_STYLE[1 if q[1] >= 0 else 2]
+        if k in (0, frames - 1):                 # the two ends as capsules, light
+            artists += draw_robot_top(robot, *q, ax=ax, color=colour, alpha=0.18)
+        segs = robot.link_segments(*q)
+        for name in ("link1", "link2"):          # every frame as the axes of links 1-2
+            p0, p1, _ = segs[name]
+            (ln,) = ax.plot([p0[0], p1[0]], [p0[1], p1[1]], ls=ls, color=colour, lw=1.4,
+                            alpha=0.35 + 0.65 * k / max(frames - 1, 1), zorder=9,
+                            label=(f"links 1-2, solution {1 if q[1] >= 0 else 2}"
+                                   if name == "link1" and k in (0, frames - 1) else None))
+            artists.append(ln)
     s = np.linspace(0.0, 1.0, n_trace)[:, None]
     qs = q_a + s * (q_b - q_a)
     ee = robot.fk(qs[:, 0], qs[:, 1], qs[:, 2])
-    (tr,) = ax.plot(ee[:, 0], ee[:, 1], "-", color=WORST_COLOR, lw=2.0, zorder=12, label="end-effector trace")
+    (tr,) = ax.plot(ee[:, 0], ee[:, 1], "-", color=_PAL.PATH, lw=2.0, zorder=12, label="end-effector trace")
     artists.append(tr)
     R = robot.a + robot.c
     t = np.linspace(0, 2 * np.pi, 3601)
@@ -262,8 +282,10 @@ def draw_swing_excursion(robot, q_a, q_b, *, grid, cell, ax=None, n=401):
     """Along one move (linear in joint space, ``s`` from 0 to 1): how far the end
     effector is from the centre of its ``cell`` and from the full-reach circle, mm.
 
-    Dashed lines: half the cell's side and half its horizontal diagonal (inside
-    the first the end effector is surely in its cell's column).
+    Reddish purple: the distance from the cell centre (the end effector's trace);
+    green dashed: the distance to full reach (where the crossover band lies);
+    dotted: half the cell's side (inside it the end effector is surely in its
+    cell's stack).
 
     Returns
     -------
@@ -278,8 +300,8 @@ def draw_swing_excursion(robot, q_a, q_b, *, grid, cell, ax=None, n=401):
     off = 1000 * np.linalg.norm(ee - c, axis=1)
     gap = 1000 * (robot.a + robot.c - np.hypot(ee[:, 0], ee[:, 1]))
     artists = []
-    (a,) = ax.plot(s, off, color="#D55E00", lw=2, label="distance from the cell centre")
-    (b,) = ax.plot(s, gap, color="#0072B2", lw=2, ls="--", label="distance to full reach a + c")
+    (a,) = ax.plot(s, off, color=_PAL.PATH, lw=2, label="distance from the cell centre")
+    (b,) = ax.plot(s, gap, color=_PAL.CROSSOVER, lw=2, ls="--", label="distance to full reach a + c")
     artists += [a, b]
     w = 1000 * grid.relation
     artists.append(ax.axhline(w / 2, color="0.4", ls=":", lw=1, label=f"half a cell ({w / 2:.0f} mm)"))
@@ -300,16 +322,18 @@ def draw_segment_clearance(results, *, ax=None, margin=None, styles=None):
     margin : float, optional
         Metres; drawn as a dashed horizontal line.
     styles : dict label -> (colour, linestyle), optional
+        Default: the first plan orange solid (the paper's, which may collide),
+        the second black dashed, a third grey dotted.
 
     Returns
     -------
     list of artists
     """
     ax = _axes2d(ax, figsize=(8.0, 3.5))
-    default = [PALETTES["colorblind"][1], PALETTES["colorblind"][2], ("0.3", ":")]
-    artists = [ax.axhline(0.0, color="k", lw=1.0, label="0 (touching)")]
+    default = [(_PAL.WARN, "-"), ("k", "--"), ("0.5", ":")]
+    artists = [ax.axhline(0.0, color="0.45", lw=1.0, label="0 (touching)")]
     if margin is not None:
-        artists.append(ax.axhline(1000 * margin, color="#CC79A7", lw=1.2, ls="--",
+        artists.append(ax.axhline(1000 * margin, color=_PAL.MARGIN, lw=1.2, ls="--",
                                   label=f"margin {1000 * margin:.1f} mm"))
     for i, (label, res) in enumerate(results.items()):
         if res.motion is None:
@@ -331,7 +355,8 @@ def draw_segment_clearance(results, *, ax=None, margin=None, styles=None):
 
 def draw_joint_steps(result, *, ax=None):
     """Bars of |Δθ1| and |Δθ2| (degrees) of every segment of ``result``'s path;
-    the elbow changes (T changes) are marked with a grey band.
+    the elbow changes (T changes) are marked with a light green band (the
+    crossover band is where they happen).
 
     Returns
     -------
@@ -342,10 +367,11 @@ def draw_joint_steps(result, *, ax=None):
     i = np.arange(len(dq))
     artists = []
     for k in np.flatnonzero(np.diff(result.cells[:, 3]) != 0):
-        artists.append(ax.axvspan(k - 0.5, k + 0.5, color="0.85", zorder=0))
-    artists.append(ax.bar(i - 0.2, dq[:, 0], width=0.4, color="#0072B2", label="|Δθ1|"))
-    artists.append(ax.bar(i + 0.2, dq[:, 1], width=0.4, color="#E69F00", label="|Δθ2|"))
-    ax.set_xlabel("segment i (waypoint i to i + 1); grey: elbow change")
+        artists.append(ax.axvspan(k - 0.5, k + 0.5, color=_PAL.region_colour(_PAL.CROSSOVER, 0.25), zorder=0))
+    artists.append(ax.bar(i - 0.2, dq[:, 0], width=0.4, color="0.25", label="|Δθ1|"))
+    artists.append(ax.bar(i + 0.2, dq[:, 1], width=0.4, color=_PAL.GHOST, edgecolor="0.25", lw=0.5,
+                          label="|Δθ2|"))
+    ax.set_xlabel("segment i (waypoint i to i + 1); light green: elbow change")
     ax.set_ylabel("joint step (deg)")
     ax.grid(alpha=0.3, axis="y")
     artists.append(ax.legend(loc="upper left", fontsize=8))
@@ -354,7 +380,8 @@ def draw_joint_steps(result, *, ax=None):
 
 def draw_worst_top(result, *, robot, obstacles, ax=None, title=None):
     """The plan from above (:func:`draw_path_top`) and the arm at its worst
-    configuration (``result.motion.worst``), the worst link's axis highlighted.
+    configuration (``result.motion.worst``), the worst link's axis highlighted
+    in black; that arm is orange when it collides, else in its elbow's colour.
 
     Returns
     -------
@@ -363,7 +390,7 @@ def draw_worst_top(result, *, robot, obstacles, ax=None, title=None):
     ax = _axes2d(ax)
     artists = []
     if not result.reached:
-        artists += draw_boxes_top(obstacles, ax=ax)
+        artists += draw_boxes_top(obstacles, ax=ax, color=_PAL.OBSTACLE, alpha=0.6)
         R = robot.reach()[1]
         ax.set_xlim(-R, R)
         ax.set_ylim(-R, R)
@@ -374,7 +401,7 @@ def draw_worst_top(result, *, robot, obstacles, ax=None, title=None):
     artists += draw_path_top(result, ax=ax, obstacles=obstacles, robot=robot, show_cross=False, lw=2.0)
     w = result.motion.worst if result.motion is not None else None
     if w is not None:
-        col = WORST_COLOR if w.clearance < 0 else "#009E73"
+        col = WORST_COLOR if w.clearance < 0 else _PAL.ELBOW_STYLE[1 if w.configuration[1] >= 0 else 2][0]
         artists += draw_robot_top(robot, *w.configuration, ax=ax, color=col, alpha=0.6)
         p0, p1, _ = robot.link_segments(*w.configuration)[w.link]
         (ln,) = ax.plot([p0[0], p1[0]], [p0[1], p1[1]], "-", color="k", lw=2.5, zorder=11)

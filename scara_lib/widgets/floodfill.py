@@ -90,19 +90,29 @@ def footprint_explorer(worlds=None, footprints=None, *, figsize=(5.5, 6.0)):
     worlds : list of str, optional
         Names in ``data/worlds/`` (2-D ones; default all 2-D worlds).
     footprints : dict, optional
-        Name -> boolean mask (default :data:`scara_lib.worlds.FOOTPRINTS`).
+        Name -> boolean mask (default :data:`scara_lib.worlds.FOOTPRINTS`).  The explorer
+        opens on the "2x2 square" (the paper's robot) when there is one, else on the first.
 
     Returns
     -------
     ipywidgets.VBox
+
+    Raises
+    ------
+    ValueError
+        If ``worlds`` or ``footprints`` is empty.
     """
     if worlds is None:
         names = [n for n in list_worlds() if load_world(n).ndim == 2]
         worlds = sorted(names, key=lambda n: n != "paper_fig13")  # the paper's world first
     footprints = FOOTPRINTS if footprints is None else footprints
+    if len(worlds) == 0:
+        raise ValueError("footprint_explorer needs at least one world")
+    if len(footprints) == 0:
+        raise ValueError("footprint_explorer needs at least one footprint")
+    first = "2x2 square" if "2x2 square" in footprints else next(iter(footprints))
     w_dd = widgets.Dropdown(options=list(worlds), description="world")
-    f_dd = widgets.Dropdown(options=list(footprints), description="footprint",
-                            value="2x2 square" if "2x2 square" in footprints else None)
+    f_dd = widgets.Dropdown(options=list(footprints), description="footprint", value=first)
     r_dd = widgets.Dropdown(options=[], description="reference")
     k_sl = widgets.IntSlider(value=0, min=0, max=1, description="k", continuous_update=False)
     out = widgets.Output()

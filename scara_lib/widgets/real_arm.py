@@ -44,7 +44,7 @@ def real_arm_widget(robot, scene, *, margin_max_mm: float = 10.0):
     ``plan(robot, scene')`` and ``plan(robot, scene', safe=True, margin=margin)``
     with ``scene'`` the scene at that cell size, prints two lines
     (:func:`real_arm_text`) and draws both plans from above with the arm at the
-    worst configuration of each (vermillion when it collides, green when clear).
+    worst configuration of each (orange when it collides, in its elbow's colour when clear).
     A ``ValueError`` of ``plan`` prints ``error: <message>``.
     """
     sizes = sorted(set(REAL_ARM_CELL_SIZES) | {round(scene.cell_size, 4)}, reverse=True)

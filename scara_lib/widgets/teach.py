@@ -17,7 +17,8 @@ import ipywidgets as W
 import matplotlib.pyplot as plt
 import numpy as np
 
-from ..kinematics import IKReason, solution_of
+from ..kinematics import Elbow, IKReason, solution_of
+from ..plotting.palette import ELBOW_STYLE
 from ..plotting.robot import (draw_ik_solutions, draw_robot, draw_scene,
                               draw_workspace_top)
 from ._output import guarded, show_in, wire
@@ -63,7 +64,8 @@ def teach_widget(robot, scene=None):
     """Sliders for θ1, θ2 (degrees) and d (metres) that move the arm.
 
     The Output shows the arm from above (with the workspace, and the scene's
-    obstacles and goal when ``scene`` is given) next to the 3-D view, and
+    obstacles and goal when ``scene`` is given) next to the 3-D view, the arm
+    in the colour of its arrival solution (blue 1, vermillion 2), and
     prints the line of :func:`fk_text`, e.g.
     ``end effector: x = +0.4330 m, y = -0.2500 m, z = +0.2870 m  (solution 1)``.
 
@@ -101,7 +103,7 @@ def teach_widget(robot, scene=None):
         if scene is not None:
             draw_scene(robot, scene, ax=ax_3d, q=q)
         else:
-            draw_robot(robot, *q, ax=ax_3d)
+            draw_robot(robot, *q, ax=ax_3d, color=ELBOW_STYLE[int(Elbow.of(q[1]))][0])
             reach = robot.reach()[1]
             top = robot.b + 0.1
             ax_3d.set_xlim(-reach, reach)

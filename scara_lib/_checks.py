@@ -1,0 +1,271 @@
+"""Argument checks shared by the public functions.
+
+Every public function validates what it is given and raises a ``ValueError``
+(or ``TypeError`` for the wrong kind of object) whose message **names the
+argument** and shows the value, so that a student never meets an error from
+deep inside numpy.  The rules are the same everywhere:
+
+* numbers may be Python or numpy scalars (``np.int64(10)``, ``np.float32(0.5)``);
+* booleans are never numbers (``True`` is not 1 m), strings are never numbers
+  (``"0.05"`` is refused, not parsed) and ``None`` is never a number;
+* non-finite values (``nan``, ``inf``) are refused unless asked for;
+* an index is an integer (``1.5`` is not a cell; ``2.0`` is accepted as 2).
+"""
+from __future__ import annotations
+
+import math
+import numbers
+from collections.abc import Iterator, Mapping
+
+import numpy as np
+
+__all__ = ["FrozenMap", "frozen_array", "InputError", "cell", "mask", "real", "integer", "flag", "vector", "float_array", "index_array", "memory_limit",
+           "is_real", "show"]
+
+
+class InputError(ValueError, TypeError):
+    """A bad argument or field: both a ``ValueError`` and a ``TypeError``, so that
+    ``except ValueError`` catches every input error of the library, whether the
+    value had the wrong kind (``"0.05"`` for a number) or the wrong value (-1)."""
+
+
+def show(value, limit: int = 80) -> str:
+    """``repr(value)``, shortened, and safe for objects whose ``repr`` raises."""
+    try:
+        text = repr(value)
+    except BaseException:  # noqa: BLE001 - a hostile __repr__ must not hide the real error
+        text = f"<a {type(value).__name__} that cannot be shown>"
+    if len(text) > limit:
+        text = text[: limit - 5] + " ...)"
+    return text
+
+
+def is_real(value) -> bool:
+    """True for a real number (Python or numpy scalar, or a 0-d numeric array); False
+    for booleans, strings, None and everything else."""
+    if isinstance(value, (bool, np.bool_)):
+        return False
+    if isinstance(value, np.ndarray):
+        return value.ndim == 0 and value.dtype.kind in "iuf"
+    return isinstance(value, numbers.Real)
+
+
+def real(value, name: str, *, positive: bool = False, nonneg: bool = False, finite: bool = True,
+         lo: float | None = None, hi: float | None = None, unit: str = "") -> float:
+    """``value`` as a float, or an error that names ``name``.
+
+    Examples
+    --------
+    >>> real(np.int64(10), "crossover_deg")
+    10.0
+    >>> real(True, "cell_size")
+    Traceback (most recent call last):
+    ...
+    scara_lib._checks.InputError: cell_size must be a number, got True (a bool)
+    """
+    if not is_real(value):
+        raise InputError(f"{name} must be a number{unit_text(unit)}, got {show(value)} (a {type(value).__name__})")
+    v = float(value)
+    if finite and not math.isfinite(v):
+        raise ValueError(f"{name} must be a finite number{unit_text(unit)}, got {show(value)}")
+    if math.isnan(v):
+        raise ValueError(f"{name} must be a number{unit_text(unit)}, got nan")
+    if positive and not v > 0:
+        raise ValueError(f"{name} must be positive{unit_text(unit)}, got {show(value)}")
+    if nonneg and not v >= 0:
+        raise ValueError(f"{name} must not be negative{unit_text(unit)}, got {show(value)}")
+    if lo is not None and v < lo or hi is not None and v > hi:
+        raise ValueError(f"{name} must lie in [{lo}, {hi}]{unit_text(unit)}, got {show(value)}")
+    return v
+
+
+def unit_text(unit: str) -> str:
+    return f" ({unit})" if unit else ""
+
+
+def integer(value, name: str, *, nonneg: bool = False, positive: bool = False) -> int:
+    """``value`` as an int (integral floats such as ``2.0`` accepted), or an error naming ``name``."""
+    if not is_real(value):
+        raise InputError(f"{name} must be an integer, got {show(value)} (a {type(value).__name__})")
+    v = float(value)
+    if not math.isfinite(v) or v != math.floor(v):
+        raise ValueError(f"{name} must be an integer, got {show(value)}")
+    i = int(value)
+    if positive and i <= 0:
+        raise ValueError(f"{name} must be a positive integer, got {show(value)}")
+    if nonneg and i < 0:
+        raise ValueError(f"{name} must not be negative, got {show(value)}")
+    return i
+
+
+def flag(value, name: str) -> bool:
+    """``value`` as a bool: only ``True`` / ``False`` (or numpy's) are accepted."""
+    if not isinstance(value, (bool, np.bool_)):
+        raise InputError(f"{name} must be True or False, got {show(value)}")
+    return bool(value)
+
+
+def vector(value, name: str, n: int = 3, *, what: str = "numbers") -> tuple[float, ...]:
+    """A sequence of ``n`` finite real numbers as a tuple of floats.
+
+    Strings, mappings, sets, booleans, generators and ``None`` are refused with
+    the argument's name (a string of three characters is not a point).
+
+    Examples
+    --------
+    >>> vector([1, np.float32(2), 3], "goal")
+    (1.0, 2.0, 3.0)
+    >>> vector("abc", "goal")
+    Traceback (most recent call last):
+    ...
+    scara_lib._checks.InputError: goal must be three finite numbers, got 'abc' (a str)
+    """
+    count = {1: "one", 2: "two", 3: "three", 4: "four"}.get(n, str(n))
+    head = f"{name} must be {count} finite {what}"
+    if isinstance(value, (str, bytes, dict, set, frozenset, Iterator)) or value is None \
+            or is_real(value) or isinstance(value, (bool, np.bool_)):
+        raise InputError(f"{head}, got {show(value)} (a {type(value).__name__})")
+    if isinstance(value, np.ndarray):
+        items = list(value) if value.ndim == 1 else None
+    else:
+        try:
+            items = list(value)
+        except TypeError:
+            items = None
+    if items is None or len(items) != n:
+        raise InputError(f"{head}, got {show(value)}")
+    out = []
+    for i, v in enumerate(items):
+        if not is_real(v):
+            raise InputError(f"{head}, got {show(value)}: {name}[{i}] is {show(v)}")
+        f = float(v)
+        if not math.isfinite(f):
+            raise InputError(f"{head}, got {show(value)}: {name}[{i}] is {f}")
+        out.append(f)
+    return tuple(out)
+
+
+def float_array(value, name: str, *, finite: bool = False) -> np.ndarray:
+    """``value`` (a number or an array of numbers) as a float array.
+
+    ``None``, strings, booleans and objects are refused (numpy would turn
+    ``None`` into NaN silently).  NaN is allowed unless ``finite``.
+    """
+    if value is None or isinstance(value, (str, bytes, bool, np.bool_)):
+        raise InputError(f"{name} must be a number or an array of numbers, got {show(value)}")
+    try:
+        arr = np.asarray(value)
+    except Exception:  # noqa: BLE001 - ragged lists and the like
+        raise InputError(f"{name} must be a number or an array of numbers, got {show(value)}") from None
+    if arr.dtype.kind not in "iuf":
+        raise InputError(f"{name} must hold numbers, got {show(value)} (dtype {arr.dtype})")
+    arr = arr.astype(float, copy=False)
+    if finite and not np.all(np.isfinite(arr)):
+        raise ValueError(f"{name} must be finite, got {show(value)}")
+    return arr
+
+
+def index_array(value, name: str) -> np.ndarray:
+    """An integer index (or an array of them) as an int64 array; ``1.5`` is refused."""
+    if value is None or isinstance(value, (str, bytes, bool, np.bool_)):
+        raise InputError(f"{name} must be an integer index, got {show(value)}")
+    try:
+        arr = np.asarray(value)
+    except Exception:  # noqa: BLE001
+        raise InputError(f"{name} must be an integer index, got {show(value)}") from None
+    if arr.dtype.kind in "iu":
+        return arr.astype(np.int64, copy=False)
+    if arr.dtype.kind == "f" and np.all(np.isfinite(arr)) and np.all(arr == np.floor(arr)):
+        return arr.astype(np.int64)
+    raise ValueError(f"{name} must be an integer index (a cell has whole-number indices), got {show(value)}")
+
+
+def memory_limit(value, name: str = "memory_limit") -> int | None:
+    """A byte count (> 0) or ``None`` (no limit)."""
+    if value is None:
+        return None
+    v = real(value, name, positive=True, unit="bytes, or None for no limit")
+    return int(v)
+
+
+def cell(value, name: str = "cell", n: int = 3) -> tuple[int, ...]:
+    """``n`` whole-number indices, e.g. a cell (f, c, h); ``(1.5, 2, 3)`` is refused.
+
+    Examples
+    --------
+    >>> cell(np.array([1, 2, 3]))
+    (1, 2, 3)
+    """
+    if isinstance(value, (str, bytes, dict, set, Iterator)) or value is None or is_real(value):
+        raise InputError(f"{name} must be {n} integer indices, got {show(value)}")
+    try:
+        items = list(value)
+    except TypeError:
+        raise InputError(f"{name} must be {n} integer indices, got {show(value)}") from None
+    if len(items) != n:
+        raise InputError(f"{name} must be {n} integer indices, got {show(value)}")
+    return tuple(integer(v, f"{name}[{i}]") for i, v in enumerate(items))
+
+
+def mask(value, name: str, shape: tuple) -> np.ndarray:
+    """A boolean array of exactly ``shape`` (e.g. the obstacle cells of a grid)."""
+    if not isinstance(value, np.ndarray) or value.dtype != bool:
+        raise InputError(f"{name} must be a boolean array of shape {tuple(shape)} (e.g. grid.voxelize(boxes)), "
+                         f"got {show(value)}")
+    if value.shape != tuple(shape):
+        raise InputError(f"{name} has shape {value.shape}, the grid has shape {tuple(shape)}")
+    return value
+
+
+class FrozenMap(Mapping):
+    """A read-only mapping (``robot.links``, the bundled footprints): a robot is shared by every caller of
+    :func:`~scara_lib.load_robot` (it is cached), so no caller may change it.
+
+    Unlike ``types.MappingProxyType`` it can be copied and pickled.
+
+    Examples
+    --------
+    >>> m = FrozenMap({"a": 1})
+    >>> m["a"], dict(m)
+    (1, {'a': 1})
+    >>> m.clear()
+    Traceback (most recent call last):
+    ...
+    AttributeError: 'FrozenMap' object has no attribute 'clear'
+    """
+
+    __slots__ = ("_items",)
+
+    def __init__(self, items=()):
+        object.__setattr__(self, "_items", dict(items))
+
+    def __getitem__(self, key):
+        return self._items[key]
+
+    def __iter__(self):
+        return iter(self._items)
+
+    def __len__(self):
+        return len(self._items)
+
+    def __setattr__(self, name, value):
+        raise AttributeError(f"a {type(self).__name__} cannot be changed")
+
+    def __repr__(self):
+        return f"{type(self).__name__}({self._items!r})"
+
+    def __eq__(self, other):
+        return isinstance(other, Mapping) and dict(self.items()) == dict(other.items())
+
+    def __hash__(self):
+        return hash(tuple(sorted(self._items.items(), key=lambda kv: str(kv[0]))))
+
+    def __reduce__(self):
+        return (type(self), (self._items,))
+
+
+def frozen_array(a) -> np.ndarray:
+    """A read-only copy of ``a`` (module constants a caller must not change)."""
+    out = np.array(a)
+    out.setflags(write=False)
+    return out
