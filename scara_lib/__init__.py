@@ -32,4 +32,5 @@ from .floodfill import FloodFillResult, WallMaze, flood_fill, markable_mask, wal
 from .worlds import load_maze, load_world
 from .reference import flood_fill_literal
 from .collision import MotionCheck, verify_motion
+from .timing import TimedPath, time_parameterize
 from . import symbolic

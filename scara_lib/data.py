@@ -40,7 +40,7 @@ DATA_DIR = data_dir()
 LINK_NAMES = ("base", "link1", "link2", "link3")
 LINK_FRAMES = _checks.FrozenMap({"base": 0, "link1": 1, "link2": 2, "link3": 3})
 #: the fields a robot file / a scene file may have (anything else is an error)
-ROBOT_KEYS = ("name", "description", "source", "a", "b", "c", "e", "limits", "links")
+ROBOT_KEYS = ("name", "description", "source", "a", "b", "c", "e", "limits", "motion", "links")
 SCENE_KEYS = ("name", "description", "robot", "obstacles", "cell_size", "start", "goal", "workspace")
 
 
@@ -358,10 +358,23 @@ def robot_from_dict(obj: dict, where: str = "robot") -> Scara:
     extra = sorted(set(links_f.obj) - set(LINK_NAMES))
     if extra:
         raise F.err("links", f"has unknown links {extra}; expected {list(LINK_NAMES)}")
+    velocity = acceleration = None
+    if "motion" in F.obj:
+        M = F.sub("motion")
+        M.only(("max_speed", "max_acceleration", "source"))
+        V, A = M.sub("max_speed"), M.sub("max_acceleration")
+        V.only(("theta1_deg_s", "theta2_deg_s", "d_m_s"))
+        A.only(("theta1_deg_s2", "theta2_deg_s2", "d_m_s2"))
+        velocity = (math.radians(V.number("theta1_deg_s", positive=True)),
+                    math.radians(V.number("theta2_deg_s", positive=True)), V.number("d_m_s", positive=True))
+        acceleration = (math.radians(A.number("theta1_deg_s2", positive=True)),
+                        math.radians(A.number("theta2_deg_s2", positive=True)), A.number("d_m_s2", positive=True))
+        M.text("source", "")
     name = F.text("name", "scara")
     F.text("description", "")
     return Scara(a=a, b=b, c=c, e=e, theta1_limits=t1, theta2_limits=t2, d_limits=dl,
-                 links=links, name=name, source=F.text("source", ""))
+                 links=links, name=name, source=F.text("source", ""),
+                 velocity_limits=velocity, acceleration_limits=acceleration)
 
 
 @lru_cache(maxsize=32)

@@ -49,6 +49,49 @@ _CODES = (FREE, OBSTACLE, ROBOT, DESTINATION)
 
 
 # ---------------------------------------------------------------------------- result
+class _Levels:
+    """What the fill found, kept compact until someone asks for :attr:`FloodFillResult.frontiers`.
+
+    ``order`` holds the padded flat indices of all reached cells, level after level (each
+    level sorted, i.e. row-major); ``sizes[k]`` is the length of level ``k``; ``dist`` is
+    the step of every cell of the matrix (-1 where the reference never went).
+    """
+
+    __slots__ = ("order", "sizes", "pshape", "dist")
+
+    def __init__(self, order, sizes, pshape, dist):
+        self.order, self.sizes, self.pshape, self.dist = order, sizes, pshape, dist
+
+    def frontiers(self) -> tuple:
+        cells = (np.stack(np.unravel_index(self.order, self.pshape), axis=-1) - 1).astype(np.intp)
+        out = tuple(np.split(cells, np.cumsum(self.sizes)[:-1]))
+        for a in out:
+            a.setflags(write=False)
+        return out
+
+
+class _LazyFrontiers:
+    """The ``frontiers`` field: a tuple given to the constructor is kept as it is; the fill
+    passes a :class:`_Levels`, turned into the tuple of coordinate arrays on first access
+    (unravelling every level costs as much as the fill itself on a big grid)."""
+
+    def __set_name__(self, owner, name):
+        self.slot = "_" + name
+
+    def __get__(self, obj, owner=None):
+        if obj is None:
+            raise AttributeError(self.slot[1:])     # no class-level default: the field stays required
+        value = obj.__dict__[self.slot]
+        if isinstance(value, _Levels):
+            obj.__dict__["_levels"] = value
+            value = value.frontiers()
+            obj.__dict__[self.slot] = value
+        return value
+
+    def __set__(self, obj, value):
+        obj.__dict__[self.slot] = value
+
+
 @dataclass(frozen=True)
 class FloodFillResult:
     """Outcome of a flood fill; arrays are read-only.
@@ -69,6 +112,7 @@ class FloodFillResult:
     frontiers : tuple of ndarray, each shape (n_k, ndim)
         Cells reached at each step, ``frontiers[0]`` is the start; row-major order.
         Destination cells reached by the reference are included (their value stays -3).
+        Computed on first access (the fill itself keeps only flat indices).
     footprint : ndarray of int, shape (m, ndim)
         Offsets of the robot's cells from the reference (always contains the zero offset).
     reference : tuple of int
@@ -85,25 +129,37 @@ class FloodFillResult:
     reached: bool
     iterations: int | None
     path: np.ndarray
-    frontiers: tuple
+    frontiers: tuple = _LazyFrontiers()
     footprint: np.ndarray
     reference: tuple
     connectivity: int
     initial: np.ndarray
     stopped: bool = False
 
+    def _compact(self) -> _Levels | None:
+        """The fill's compact record (None for a result built from a frontiers tuple)."""
+        lev = self.__dict__.get("_frontiers")
+        return lev if isinstance(lev, _Levels) else self.__dict__.get("_levels")
+
     @property
     def n_reached(self) -> int:
         """Number of cells the reference reached, the start included."""
+        lev = self._compact()
+        if lev is not None:
+            return int(lev.sizes.sum())
         return int(sum(len(f) for f in self.frontiers))
 
     @property
     def n_steps(self) -> int:
         """Number of iterations that were run (``len(frontiers) - 1``)."""
-        return len(self.frontiers) - 1
+        lev = self._compact()
+        return (len(lev.sizes) if lev is not None else len(self.frontiers)) - 1
 
     def n_reached_after(self, k: int) -> int:
         """Number of cells reached after ``k`` iterations, the start included."""
+        lev = self._compact()
+        if lev is not None:
+            return int(lev.sizes[: max(k, 0) + 1].sum())
         return int(sum(len(f) for f in self.frontiers[: max(k, 0) + 1]))
 
     def values_after(self, k: int) -> np.ndarray:
@@ -114,8 +170,14 @@ class FloodFillResult:
         """
         v = self.initial.copy()
         dest = v == DESTINATION
-        for step, cells in enumerate(self.frontiers[1: max(k, 0) + 1], start=1):
-            v[tuple(cells.T)] = step
+        lev = self._compact()
+        if lev is not None:
+            step = lev.dist
+            mark = (step >= 1) & (step <= max(k, 0))
+            v[mark] = step[mark]
+        else:
+            for step, cells in enumerate(self.frontiers[1: max(k, 0) + 1], start=1):
+                v[tuple(cells.T)] = step
         v[dest] = DESTINATION  # -3 cells keep -3 even when the reference stands on them
         return v
 
@@ -124,6 +186,12 @@ class FloodFillResult:
 
         This is the micromouse view of Fig. 1b, where the start holds 0.
         """
+        lev = self._compact()
+        if lev is not None:
+            d = lev.dist.astype(np.int64, copy=True)
+            if k is not None:
+                d[d > max(k, 0)] = -1
+            return d
         d = np.full(self.initial.shape, -1, dtype=np.int64)
         last = len(self.frontiers) if k is None else max(k, 0) + 1
         for step, cells in enumerate(self.frontiers[:last]):
@@ -314,33 +382,34 @@ def _bfs_levels(allowed, start, goal, steps, open_moves=None, max_iterations=Non
     return levels, reached, False
 
 
-def _backtrack(levels, goal, steps, open_moves, size):
+def _backtrack(dist, last, goal, steps, open_moves):
     """Step 5: from a destination cell of the last level down through ``k - 1, k - 2, ...``.
 
-    The end is the first (row-major) cell of the last level that reaches the destination;
-    at each step the first neighbour, in :func:`neighbour_offsets` order, one step
-    closer to the start is taken.  Moves are symmetric, so the backward move ``-s``
-    into a cell is open exactly when the forward move out of it is.
+    ``dist`` is the step of every padded flat cell (-1 unreached), ``last`` the last
+    level.  The end is the first (row-major) cell of the last level that reaches the
+    destination; at each step the first neighbour, in :func:`neighbour_offsets` order,
+    one step closer to the start is taken.  Moves are symmetric, so the backward move
+    ``-s`` into a cell is open exactly when the forward move out of it is.  One cell at
+    a time with Python integers: a path is short, and numpy calls on a few elements
+    would cost more than the lookups themselves.
     """
-    dist = np.full(size, -1, dtype=np.intp)
-    for k, lev in enumerate(levels):
-        dist[lev] = k
-    last = levels[-1]
     cell = int(last[np.flatnonzero(goal[last])[0]])
+    step_list = [int(s) for s in steps]
+    d = dist.tolist() if dist.size <= 4096 else dist   # tiny grids: list lookups are faster
     path = [cell]
-    for k in range(len(levels) - 1, 0, -1):
-        prev = cell + steps
-        ok = dist[prev] == k - 1
-        if open_moves is not None:
-            ok &= open_moves[:, cell]
-        cell = int(prev[np.flatnonzero(ok)[0]])
+    for k in range(int(dist[cell]) - 1, -1, -1):
+        for j, s in enumerate(step_list):
+            prev = cell + s
+            if d[prev] == k and (open_moves is None or open_moves[j, cell]):
+                cell = prev
+                break
         path.append(cell)
     return path[::-1]
 
 
 def _run(initial, allowed, goal, reference, footprint, connectivity, max_iterations,
          walls_open=None):
-    """Pad, call the BFS core, and unpack flat indices into a :class:`FloodFillResult`."""
+    """Pad, call the BFS core, and wrap the flat indices into a :class:`FloodFillResult`."""
     shape = initial.shape
     ndim = initial.ndim
     pshape = tuple(n + 2 for n in shape)
@@ -363,27 +432,28 @@ def _run(initial, allowed, goal, reference, footprint, connectivity, max_iterati
     levels, reached, stopped = _bfs_levels(allowed_p.ravel(), start, goal_p.ravel(), steps,
                                            open_moves, max_iterations)
 
-    def unpad(flat):
-        return (np.stack(np.unravel_index(flat, pshape), axis=-1) - 1).astype(np.intp)
-
-    # unravel all levels in one call, then split (one call per level would dominate)
-    sizes = [len(lev) for lev in levels]
-    cells = unpad(np.concatenate(levels))
-    frontiers = tuple(np.split(cells, np.cumsum(sizes)[:-1]))
+    # the step of every cell, from the levels in one scatter; the coordinate arrays of
+    # the levels (frontiers) are built only if asked for
+    sizes = np.array([len(lev) for lev in levels], dtype=np.intp)
+    order = np.concatenate(levels)
+    dist_p = np.full(allowed_p.size, -1, dtype=np.int64)
+    dist_p[order] = np.repeat(np.arange(len(levels), dtype=np.int64), sizes)
+    dist = dist_p.reshape(pshape)[inner]
     values = initial.copy()
-    values[tuple(cells[1:].T)] = np.repeat(np.arange(1, len(levels)), sizes[1:])
+    np.copyto(values, dist, where=dist > 0)
     values[initial == DESTINATION] = DESTINATION
     if reached:
-        path = unpad(np.array(_backtrack(levels, goal_p.ravel(), steps, open_moves,
-                                         allowed_p.size), dtype=np.intp))
+        flat = np.array(_backtrack(dist_p, levels[-1], goal_p.ravel(), steps, open_moves), dtype=np.intp)
+        path = (np.stack(np.unravel_index(flat, pshape), axis=-1) - 1).astype(np.intp)
     else:
         path = np.zeros((0, ndim), dtype=np.intp)
-    for a in (values, path, footprint, initial, *frontiers):
+    for a in (values, path, footprint, initial, dist):
         a.setflags(write=False)
     return FloodFillResult(values=values, reached=reached,
                            iterations=len(levels) - 1 if reached else None, path=path,
-                           frontiers=frontiers, footprint=footprint, reference=reference,
-                           connectivity=connectivity, initial=initial, stopped=stopped)
+                           frontiers=_Levels(order, sizes, pshape, dist), footprint=footprint,
+                           reference=reference, connectivity=connectivity, initial=initial,
+                           stopped=stopped)
 
 
 # ------------------------------------------------------------------- public functions

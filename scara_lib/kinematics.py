@@ -187,8 +187,9 @@ def numeric() -> Mapping[str, Callable]:
 def solution_of(theta2) -> np.ndarray:
     """Arrival solution (1 or 2) of a configuration, from θ2 in radians.
 
-    The paper: solution 1 for θ2 in [0°, 180°], solution 2 for θ2 in
-    [180°, 360°).  With θ2 wrapped to (-π, π] solution 2 is ``θ2 < 0``.
+    Solution 1 for θ2 in [0°, 180°], solution 2 for θ2 in (180°, 360°) (the
+    paper writes both ranges closed; θ2 = 0° and 180°, where the two coincide,
+    are solution 1 here).  With θ2 wrapped to (-π, π] solution 2 is ``θ2 < 0``.
 
     Examples
     --------
@@ -321,6 +322,10 @@ class Scara:
         (frame 2), ``link3`` (the quill, frame 3).
     name, source : str
         Label and where the numbers come from.
+    velocity_limits, acceleration_limits : (float, float, float) or None
+        The joints' largest speeds (θ1, θ2 in rad/s, d in m/s) and
+        accelerations (rad/s², m/s²), used by :func:`scara_lib.timing.time_parameterize`;
+        None when the robot file gives none.
     """
 
     a: float
@@ -333,6 +338,8 @@ class Scara:
     links: Mapping[str, Capsule] = field(default_factory=dict)
     name: str = "scara"
     source: str = ""
+    velocity_limits: tuple[float, float, float] | None = None
+    acceleration_limits: tuple[float, float, float] | None = None
 
     def __post_init__(self):
         # a robot is immutable and valid from birth: the loader caches one object
@@ -355,6 +362,13 @@ class Scara:
                 raise _checks.InputError(f"Scara.links must map names to Capsule objects, got {name!r}: "
                                 f"{_checks.show(cap)}")
         object.__setattr__(self, "links", FrozenMap(self.links))
+        for k, unit in (("velocity_limits", "rad/s, rad/s, m/s"), ("acceleration_limits", "rad/s², rad/s², m/s²")):
+            v = getattr(self, k)
+            if v is not None:
+                v = _checks.vector(v, f"Scara.{k}", 3, what=f"positive numbers ({unit})")
+                if min(v) <= 0:
+                    raise _checks.InputError(f"Scara.{k} must be positive ({unit}), got {v}")
+                object.__setattr__(self, k, v)
         for k in ("name", "source"):
             if not isinstance(getattr(self, k), str):
                 raise _checks.InputError(f"Scara.{k} must be a string, got {_checks.show(getattr(self, k))}")

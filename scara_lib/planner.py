@@ -1,7 +1,7 @@
 """The dual-grid modified flood fill for a SCARA robot (paper, Steps 1-7).
 
 Two matrices, one per arrival solution (elbow): matrix 1 for θ2 in
-[0°, 180°], matrix 2 for θ2 in [180°, 360°).  A cell can be marked in a
+[0°, 180°], matrix 2 for θ2 in (180°, 360°).  A cell can be marked in a
 matrix only if the inverse kinematics of that solution is valid at the cell's
 point and no link of the robot, placed there (eqs. 15-17) and mapped to cells
 (eqs. 11-13), lies on an obstacle cell or outside the matrix.  Where θ2 is

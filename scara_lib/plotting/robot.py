@@ -97,7 +97,8 @@ def _set_equal_3d(ax, lo, hi):
     ax.set_xlim(lo[0], hi[0])
     ax.set_ylim(lo[1], hi[1])
     ax.set_zlim(lo[2], hi[2])
-    ax.set_box_aspect(tuple(hi - lo))
+    # zoom < 1 leaves room for the z label, which the default box clips at the figure's edge
+    ax.set_box_aspect(tuple(hi - lo), zoom=0.88)
 
 
 def _frame0_axes_3d(ax, lo, hi, view=None):
