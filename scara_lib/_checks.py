@@ -130,7 +130,7 @@ def vector(value, name: str, n: int = 3, *, what: str = "numbers") -> tuple[floa
     else:
         try:
             items = list(value)
-        except TypeError:
+        except Exception:  # noqa: BLE001 - not iterable, or a hostile __iter__
             items = None
     if items is None or len(items) != n:
         raise InputError(f"{head}, got {show(value)}")
@@ -200,7 +200,7 @@ def cell(value, name: str = "cell", n: int = 3) -> tuple[int, ...]:
         raise InputError(f"{name} must be {n} integer indices, got {show(value)}")
     try:
         items = list(value)
-    except TypeError:
+    except Exception:  # noqa: BLE001 - not iterable, or a hostile __iter__
         raise InputError(f"{name} must be {n} integer indices, got {show(value)}") from None
     if len(items) != n:
         raise InputError(f"{name} must be {n} integer indices, got {show(value)}")

@@ -226,6 +226,8 @@ def _shifted_any(mask: np.ndarray, offsets: np.ndarray, outside: bool) -> np.nda
     One vectorised pass per offset (a binary dilation by the reflected footprint); the
     padding makes a footprint that leaves the matrix count as ``outside``.
     """
+    if len(offsets) == 1 and not offsets.any():         # a point robot: the mask itself
+        return mask.copy()
     lo = np.maximum(-offsets.min(axis=0), 0)
     hi = np.maximum(offsets.max(axis=0), 0)
     padded = np.pad(mask, list(zip(lo, hi)), constant_values=outside)
@@ -280,9 +282,8 @@ def _check_world(world) -> np.ndarray:
         raise ValueError(f"world must be an integer array, got dtype {arr.dtype}")
     if arr.ndim == 0 or arr.size == 0:
         raise ValueError(f"world is empty (shape {arr.shape})")
-    outside = (arr > 0) | (arr < DESTINATION)  # cheaper than np.unique on a big world
-    if outside.any():
-        bad = np.unique(arr[outside])
+    if arr.max() > 0 or arr.min() < DESTINATION:  # cheaper than np.unique on a big world
+        bad = np.unique(arr[(arr > 0) | (arr < DESTINATION)])
         shown = ", ".join(str(int(b)) for b in bad[:5])
         raise ValueError(
             f"world has values outside {{0, -1, -2, -3}}: {shown} "
@@ -360,11 +361,11 @@ def _bfs_levels(allowed, start, goal, steps, open_moves=None, max_iterations=Non
         if max_iterations is not None and len(levels) > max_iterations:
             return levels, False, True
         # Step 3: one move in every direction from every cell of this level at once
-        cand = this_level[:, None] + steps
+        cand = steps[:, None] + this_level      # row j: move j from every cell
         if open_moves is not None:
-            cand = cand[open_moves[:, this_level].T]
+            cand = cand[open_moves[:, this_level]]
         cand = cand.ravel()
-        cand = cand[~visited[cand]]
+        cand = cand.compress(~visited[cand])    # cand[~visited[cand]], a little faster
         if cand.size == 0:  # Step 2: no cell carries the step value -> unreachable
             break
         # several parents may find the same cell: sort and keep the first of each run
@@ -373,7 +374,7 @@ def _bfs_levels(allowed, start, goal, steps, open_moves=None, max_iterations=Non
         first = np.empty(cand.size, dtype=bool)
         first[0] = True
         np.not_equal(cand[1:], cand[:-1], out=first[1:])
-        next_level = cand[first]
+        next_level = cand.compress(first)
         visited[next_level] = True
         levels.append(next_level)
         # the whole level is marked before stopping, so values do not depend on scan order
@@ -436,12 +437,14 @@ def _run(initial, allowed, goal, reference, footprint, connectivity, max_iterati
     # the levels (frontiers) are built only if asked for
     sizes = np.array([len(lev) for lev in levels], dtype=np.intp)
     order = np.concatenate(levels)
-    dist_p = np.full(allowed_p.size, -1, dtype=np.int64)
-    dist_p[order] = np.repeat(np.arange(len(levels), dtype=np.int64), sizes)
+    dist_p = np.full(allowed_p.size, -1, dtype=np.int32)
+    dist_p[order] = np.repeat(np.arange(len(levels), dtype=np.int32), sizes)
     dist = dist_p.reshape(pshape)[inner]
-    values = initial.copy()
-    np.copyto(values, dist, where=dist > 0)
+    # where dist > 0 the initial value is 0 or -3: the larger of the two is the step; the
+    # -3 cells and the start (dist 0) get their own values back
+    values = np.maximum(dist, initial, dtype=initial.dtype)
     values[initial == DESTINATION] = DESTINATION
+    values[reference] = initial[reference]
     if reached:
         flat = np.array(_backtrack(dist_p, levels[-1], goal_p.ravel(), steps, open_moves), dtype=np.intp)
         path = (np.stack(np.unravel_index(flat, pshape), axis=-1) - 1).astype(np.intp)
@@ -516,10 +519,12 @@ def flood_fill(world, *, reference=None, connectivity=1, max_iterations=None) ->
     arr = _check_world(world)
     connectivity = _check_connectivity(connectivity, arr.ndim)
     max_iterations = _check_max_iterations(max_iterations)
-    robot = np.argwhere(arr == ROBOT)  # row-major order
+    # row-major order (flatnonzero + unravel: several times faster than argwhere)
+    robot = np.stack(np.unravel_index(np.flatnonzero(arr == ROBOT), arr.shape), axis=-1)
     if len(robot) == 0:
         raise ValueError("world has no robot cell (-2)")
-    if not (arr == DESTINATION).any():
+    dest = arr == DESTINATION
+    if not dest.any():
         raise ValueError("world has no destination cell (-3)")
     if reference is None:
         ref = tuple(int(c) for c in robot[0])
@@ -530,10 +535,10 @@ def flood_fill(world, *, reference=None, connectivity=1, max_iterations=None) ->
     footprint = (robot - np.array(ref)).astype(np.intp)
     # Fig. 4: all -2 cells are eliminated except the reference
     initial = arr.astype(np.int64, copy=True)
-    initial[arr == ROBOT] = FREE
+    initial[tuple(robot.T)] = FREE
     initial[ref] = ROBOT
-    allowed = markable_mask(arr, footprint)
-    touching = _shifted_any(arr == DESTINATION, footprint, False)
+    allowed = ~_shifted_any(arr == OBSTACLE, footprint, True)     # markable_mask(arr, footprint)
+    touching = _shifted_any(dest, footprint, False)
     return _run(initial, allowed, allowed & touching, ref, footprint, connectivity,
                 max_iterations)
 

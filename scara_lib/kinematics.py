@@ -197,7 +197,10 @@ def solution_of(theta2) -> np.ndarray:
     >>> solution_of(np.radians([0, 90, 180, 270, -90])).tolist()
     [1, 1, 1, 2, 2]
     """
-    t = _wrap(np.asarray(theta2, dtype=float))
+    t = _wrap(_checks.float_array(theta2, "theta2"))
+    if np.any(np.isnan(t)):
+        raise _checks.InputError(f"theta2 must be a number (radians), got {_checks.show(theta2)}: "
+                                 "a NaN angle has no elbow")
     return np.where(t < 0, 2, 1).astype(np.int8)
 
 

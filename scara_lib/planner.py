@@ -50,13 +50,34 @@ MOVES = _checks.frozen_array([[1, 0, 0], [-1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 
 # ---------------------------------------------------------------- the crossover band
 def crossover_mask(theta2: np.ndarray, crossover_deg: float) -> np.ndarray:
     """True where θ2 lies within ±crossover_deg of 0° or 180° (the paper's 10° band)."""
-    band = math.radians(crossover_deg)
-    t = np.abs(theta2)
+    band = math.radians(_checks.real(crossover_deg, "crossover_deg", lo=0, hi=90, unit="degrees"))
+    t = np.abs(_checks.float_array(theta2, "theta2"))
     # acos near ±1 carries ~1e-8 rad of rounding, so the band edges get a 1e-7 rad tolerance
     return (t <= band + 1e-7) | (t >= math.pi - band - 1e-7)
 
 
 # ---------------------------------------------------------------- the dual fill (Steps 1-6)
+def _check_fill_args(free, cross, start_cell, goal_cell, edges, *, cross_name="cross"):
+    """The arrays and cells of dual_fill / backtrack, checked (clear errors, not numpy's)."""
+    if not isinstance(free, np.ndarray) or free.dtype != bool or free.ndim != 4 or free.shape[0] != 2:
+        raise _checks.InputError(f"free must be a boolean array of shape (2, F, C, H), got {_checks.show(free)}")
+    _, F, C, H = free.shape
+    if not isinstance(cross, np.ndarray) or cross.dtype != bool or cross.shape not in ((F, C), (F, C, H)):
+        raise _checks.InputError(f"{cross_name} must be a boolean array of shape ({F}, {C}) or ({F}, {C}, {H}), "
+                                 f"got {_checks.show(cross)}")
+    cells = []
+    for name, cell in (("start_cell", start_cell), ("goal_cell", goal_cell)):
+        cell = _checks.cell(cell, name)
+        if not all(0 <= v < n for v, n in zip(cell, (F, C, H))):
+            raise _checks.InputError(f"{name} {cell} is outside the matrices of shape {(F, C, H)}")
+        cells.append(cell)
+    if edges is not None:
+        if not isinstance(edges, np.ndarray) or edges.dtype != bool or edges.shape != (2, 6, F, C, H):
+            raise _checks.InputError(f"edges must be a boolean array of shape (2, 6, {F}, {C}, {H}), "
+                                     f"got {_checks.show(edges)}")
+    return free, cross, cells[0], cells[1], edges
+
+
 def dual_fill(free: np.ndarray, cross: np.ndarray, start_elbow, start_cell, goal_cell, *, edges=None):
     """Steps 1-6: level-by-level fill of the two matrices with elbow crossings.
 
@@ -94,6 +115,7 @@ def dual_fill(free: np.ndarray, cross: np.ndarray, start_elbow, start_cell, goal
     (4, [[0, 1, -1, 3, 4], [2, 1, 2, 3, 4]])
     """
     start_k = Elbow.coerce(start_elbow, "start_elbow").index
+    free, cross, start_cell, goal_cell, edges = _check_fill_args(free, cross, start_cell, goal_cell, edges)
     K, F, C, H = free.shape
     # pad so that neighbours of any cell are valid flat indices
     P = (F + 2, C + 2, H + 2)
@@ -170,6 +192,14 @@ def backtrack(dist: np.ndarray, cross_ok: np.ndarray, start_elbow, start_cell, g
        count, an elbow change (switch of T) where none does.
     """
     start_k = Elbow.coerce(start_elbow, "start_elbow").index
+    if not isinstance(dist, np.ndarray) or dist.ndim != 4 or dist.shape[0] != 2 or dist.dtype.kind not in "iu":
+        raise _checks.InputError(f"dist must be the (2, F, C, H) integer matrices of dual_fill, got {_checks.show(dist)}")
+    _, cross_ok, start_cell, goal_cell, edges = _check_fill_args(dist >= 0, cross_ok, start_cell, goal_cell, edges,
+                                                                 cross_name="cross_ok")
+    if max(dist[(0,) + goal_cell], dist[(1,) + goal_cell]) < 0:
+        raise ValueError(f"the goal cell {goal_cell} was not reached in dist: there is no path to backtrack")
+    if dist[(start_k,) + start_cell] != 0:
+        raise ValueError(f"the start state (cell {start_cell}, elbow {start_k + 1}) does not hold 0 in dist")
     K, F, C, H = dist.shape
     N = F * C * H
     d = dist.reshape(-1)

@@ -21,6 +21,8 @@ import itertools
 
 import numpy as np
 
+from .floodfill import _check_world  # the same input check as the fast fill (not its logic)
+
 __all__ = ["flood_fill_literal"]
 
 
@@ -48,8 +50,10 @@ def flood_fill_literal(world, reference=None, connectivity=1, max_iterations=Non
     path : list of tuple
         Reference cells from the start to the destination (empty if not reached).
 
-    No input checking: use :func:`scara_lib.floodfill.flood_fill` for that.
+    The world is checked as :func:`scara_lib.floodfill.flood_fill` checks it (an
+    integer array of the four codes); the rest is the paper's loops.
     """
+    world = _check_world(world)
     shape = world.shape
     all_cells = list(itertools.product(*[range(n) for n in shape]))  # row-major order
     matrix = {cell: int(world[cell]) for cell in all_cells}

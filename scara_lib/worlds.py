@@ -58,6 +58,9 @@ FIG3_BOXES = _checks.FrozenMap({
 
 def world_path(name_or_path, suffix: str = ".txt") -> Path:
     """A bare name (no folder, ``suffix`` optional) is looked up in :data:`WORLDS_DIR`."""
+    if not isinstance(name_or_path, (str, Path)) or not str(name_or_path).strip():
+        raise _checks.InputError(f"a world is given by a name such as 'paper_fig13' or a path to a {suffix} file, "
+                                 f"got {_checks.show(name_or_path)}")
     p = Path(name_or_path)
     if p.parent == Path(".") and not p.exists():
         p = WORLDS_DIR / (p.name if p.suffix == suffix else p.name + suffix)

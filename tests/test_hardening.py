@@ -215,9 +215,7 @@ def test_time_limits_are_configurable_and_checked():
     old = set_time_limit()
     try:
         assert set_time_limit(per_call=2)["per_call"] == 2.0
-        for bad in (0, -1, "10", True, None and 0):
-            if bad is None:
-                continue
+        for bad in (0, -1, "10", True):
             with pytest.raises(ValueError, match="positive number of seconds"):
                 set_time_limit(per_call=bad)
     finally:
@@ -631,3 +629,14 @@ def test_the_collision_test_of_one_cell_refuses_bad_cells(cobra, fig08):
             collision_masks(cobra, ws.grid, obstacles)
     with pytest.raises(ValueError, match="grid must be a WorkspaceGrid"):
         column_ik(cobra, None)
+
+
+# ============================================================ checks that take a value
+@pytest.mark.parametrize("value", [_Hostile(), (i for i in iter(int, 1)), "abc", 5, {"x": 1},
+                                   (0.3, float("nan"), 0.2), (0.3, 0.1)])
+def test_value_checks_report_hostile_values(value, capsys):
+    from scara_lib.exercises import check_colliding_scene, check_elbow_goal
+    report = check_elbow_goal(value, draw=False)
+    assert report.status == "failed" and "three numbers" in report.text and len(report.text) < 3000
+    report = check_colliding_scene(value, draw=False)
+    assert report.status == "failed" and "should be a scara_lib Scene" in report.text

@@ -64,6 +64,7 @@ from typing import NamedTuple
 import numpy as np
 import sympy as sp
 
+from .. import _checks
 from .. import symbolic as S
 from ..data import Box, Scene
 from ..kinematics import Scara, as_robot
@@ -472,6 +473,7 @@ def configuration_clearance(robot: Scara, boxes, theta1, theta2, d) -> Configura
     """
     as_robot(robot)
     B = as_box_arrays(boxes)
+    theta1, theta2, d = (_checks.float_array(v, k) for k, v in (("theta1", theta1), ("theta2", theta2), ("d", d)))
     segs = moving_link_segments(robot, theta1, theta2, d)
     best = link = box = None
     for j, name in enumerate(MOVING_LINKS):

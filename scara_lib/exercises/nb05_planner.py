@@ -13,10 +13,11 @@ import math
 
 import numpy as np
 
+from .. import _checks
 from ..data import load_robot, load_scene
 from ..kinematics import Elbow, IKReason
 from ..planner import backtrack, crossover_mask, dual_fill, plan
-from ._report import (BadAnswer, Case, CheckReport, as_cells, block, fmt_cell, fmt_cells, fmt_matrix, inside,
+from ._report import (BadAnswer, safe_repr, Case, CheckReport, as_cells, block, fmt_cell, fmt_cells, fmt_matrix, inside,
                       report_not_set, run)
 
 __all__ = ["check_crossover_band", "check_elbow_goal", "check_dual_fill", "check_fewest_switches",
@@ -64,11 +65,9 @@ def check_elbow_goal(goal, *, robot: str = "cobra600", scene: str = "fig08_envir
     R, Sc = load_robot(robot), load_scene(scene)
     problem, detail = None, ""
     try:
-        g = tuple(float(v) for v in goal)
-        if len(g) != 3 or not all(math.isfinite(v) for v in g):
-            raise ValueError
-    except (TypeError, ValueError):
-        problem = f"goal should be three numbers (x, y, z) in metres, got {goal!r}"
+        g = _checks.vector(goal, "goal", 3, what="numbers (x, y, z) in metres")
+    except ValueError:
+        problem = f"goal should be three numbers (x, y, z) in metres, got {safe_repr(goal, 200)}"
     else:
         try:
             res = plan(R, Sc, goal=g)
@@ -91,7 +90,7 @@ def check_elbow_goal(goal, *, robot: str = "cobra600", scene: str = "fig08_envir
                 return CheckReport(name, 1, 1, None, "passed", text)
     lines = [f"{name}: 0 of 1 cases passed.",
              f"First failing case: case 1 of 1, your goal in scene {scene!r}",
-             block("goal", repr(goal)),
+             block("goal", safe_repr(goal, 200)),
              block("expected", "a reachable goal whose path has at least 1 elbow switch"),
              block("problem", problem)]
     if detail:

@@ -121,6 +121,31 @@ def timed(fn, repeat):
     return statistics.median(times), out
 
 
+def target_line(repeat, shape=(1000, 1000), density=0.20):
+    """The issue's target: flood_fill on a 1000² grid, 20 % obstacles, >= 10x the flat deque BFS.
+
+    The flat deque BFS (flat indices, footprint mask precomputed) is the faster of the two
+    Python BFSs, so the harder baseline.  The two run alternately, ``repeat`` times each,
+    so that a load change on a shared machine hits both; the ratio is of the medians.
+    """
+    w = make_world(shape, density)
+    flood_fill(w)                                          # warm up
+    fast, flat = [], []
+    for _ in range(max(repeat, 3)):
+        t0 = time.perf_counter()
+        res = flood_fill(w)
+        t1 = time.perf_counter()
+        it = deque_bfs_flat(w)
+        t2 = time.perf_counter()
+        assert it == res.iterations
+        fast.append(t1 - t0)
+        flat.append(t2 - t1)
+    ratio = statistics.median(flat) / statistics.median(fast)
+    return (f"flood_fill {shape[0]}² ({statistics.median(fast) * 1e3:.1f} ms) vs deque BFS "
+            f"({statistics.median(flat) * 1e3:.0f} ms): {ratio:.1f}x (target >= 10x) "
+            + ("PASS" if ratio >= 10 else "FAIL"))
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=5)
@@ -152,6 +177,8 @@ def main(argv=None):
         print(f"{label:<24}{str(res.iterations):>6}{t_fast:10.4f}{t_deq:11.4f}{t_flat:16.4f}{lit}"
               f"{t_deq / t_fast:11.1f}x{t_flat / t_fast:10.1f}x")
         sys.stdout.flush()
+    print()
+    print(target_line(args.repeat))
     print("\ndeque: plain tuple-cell BFS with a per-cell footprint check;"
           "\nflat deque: flat indices and the footprint mask precomputed with numpy;"
           "\nliteral: one run (it scans the whole matrix every iteration, O(iterations x cells)),"
