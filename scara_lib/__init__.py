@@ -33,4 +33,5 @@ from .worlds import load_maze, load_world
 from .reference import flood_fill_literal
 from .collision import MotionCheck, verify_motion
 from .timing import TimedPath, time_parameterize
+from .cspace import JointGrid, JointPlanResult, plan_joint_space
 from . import symbolic

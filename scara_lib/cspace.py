@@ -93,10 +93,11 @@ __all__ = ["JointGrid", "JointPlanResult", "plan_joint_space", "paper_free_nodes
 
 #: bytes a paper-mode joint-space plan needs per node (free mask and its padded
 #: copy, the int32 levels, the goal mask, the end-effector arrays and the fill's
-#: temporaries): an upper estimate of the tracemalloc peak (measured 20-30 B)
-BYTES_PER_NODE = 40
-#: the same with ``safe=True`` (float64 clearances, the six edge masks padded, the
-#: link segments of a block; measured 45-70 B)
+#: temporaries): an upper estimate of the tracemalloc peak (measured 15-35 B on
+#: the bundled scenes from 10^5 to 7·10^6 nodes, the chunked buffers apart)
+BYTES_PER_NODE = 48
+#: the same with ``safe=True`` (float64 clearances of the nodes and the quill, the
+#: six edge masks and their padded copy; measured 30-55 B)
 SAFE_BYTES_PER_NODE = 112
 #: bytes per cell of the workspace grid the collision model needs (the voxelised
 #: obstacles, the quill's int32 prefix sums and the float64 slack of links 1-2)

@@ -48,14 +48,21 @@ Collision checks of the moves
   its *end cell* is free; with 26-connectivity a diagonal move too is checked
   only at its end cell (the motion between the two cells is not checked, as
   the paper does not check the face moves either).
-- ``safe=True``: a state's cell keeps ``margin`` on the real geometry (the
-  safe masks) and every move of the path, face or diagonal, and every elbow
-  change is certified by :func:`scara_lib.verify_motion`: a move is allowed
-  only if ``verify_motion(robot, scene, [q_from, q_to], tolerance=tolerance).clearance
-  >= margin`` (face moves and elbow changes must also be allowed by the safe
-  masks, as in ``plan(safe=True)``).  The check is lazy (only for moves the
-  search wants to relax) and batched (:func:`certify_segments`), so the whole
-  returned path passes ``verify_motion`` with ``clearance >= margin``.
+- ``safe=True``: a state's cell keeps ``margin`` on the real geometry and
+  the face moves and elbow changes are those of the safe masks, exactly the
+  graph of ``plan(safe=True)`` (:attr:`DualGrid.edges`, :attr:`DualGrid.cross`;
+  their motion is certified by :mod:`scara_lib.collision.swept`).  A diagonal
+  move (26-connectivity) has no mask: it is allowed only if
+  ``verify_motion(robot, scene, [q_from, q_to], tolerance=tolerance).clearance
+  >= margin``, decided lazily (only for the moves the search wants to relax,
+  once each, batched per expanded state: :func:`certify_segments`).  Every
+  motion of a safe path thus keeps ``margin``; ``verify_motion`` of the whole
+  path reports at least ``margin`` on the diagonal segments and at least
+  ``margin - tolerance / 2`` on the others (its bound is within
+  ``tolerance / 2`` of the true minimum the masks certified).  The lazy
+  checks cost time: with 26-connectivity a safe A* takes seconds (up to about
+  a minute on ``fig15_elbow_change``), a safe Dijkstra up to minutes;
+  ``connectivity=6`` is as fast as the paper mode.
 
 Examples
 --------
@@ -381,7 +388,10 @@ class MetricPlanResult:
     switch_cost : float
     safe, margin : bool, float
     clearance : float
-        ``motion.clearance`` (metres; in safe mode ``>= margin`` by construction); NaN when not reached.
+        Certified lower bound of the clearance of the executed motion, metres:
+        ``motion.clearance``, in safe mode at least ``margin`` (which the
+        masks and the diagonal checks certified, as ``PlanResult.clearance``);
+        NaN when not reached.
     motion : MotionCheck or None
         :func:`scara_lib.verify_motion` of ``joints``, as ``plan`` reports it.
     reason : str
@@ -535,7 +545,8 @@ def plan_metric(robot: Scara, scene: Scene, *, method: str = "astar", connectivi
     return MetricPlanResult(
         reached=True, iterations=int(len(cells) - 1 - switches), cells=cells, joints=joints,
         points=robot.fk(*joints.T), cost=float(cost), switches=switches, n_expanded=n_exp, n_reached=n_reached,
-        expanded=expanded, clearance=float(motion.clearance), motion=motion, reason="", edge_checks=checks,
+        expanded=expanded, clearance=float(max(motion.clearance, dg.margin) if dg.safe else motion.clearance),
+        motion=motion, reason="", edge_checks=checks,
         **common, timings={**dg.timings, "search": t3 - t2, "backtrack": t4 - t3, "verify": t5 - t4})
 
 

@@ -7,7 +7,7 @@ from collections import deque
 import numpy as np
 import pytest
 
-from scara_lib import Box, Scene, load_robot, load_scene, plan, verify_motion
+from scara_lib import Box, Scene, load_robot, load_scene, verify_motion
 from scara_lib.collision import collision_masks, column_ik, configuration_clearance
 from scara_lib.cspace import (JointGrid, JointPlanResult, default_goal_tolerance, goal_nodes, joint_backtrack,
                               joint_fill, node_clearance, paper_free_nodes, plan_joint_space, safe_edges)
@@ -397,7 +397,7 @@ def test_unreachable_goals_give_reasons(cobra):
     behind = plan_joint_space(cobra, base, goal=(-0.45, 0.0, 0.2), resolution=fine)   # θ1 beyond ±105°
     assert not behind.reached and "joint values outside the limits" in behind.reason
     box = Box((0.25, 0.25, 0.0), (0.35, 0.35, 0.30), "over the goal")
-    covered = plan_joint_space(cobra, dataclasses.replace(base, obstacles=(box,)), goal=(0.3, 0.3, 0.1),
+    covered = plan_joint_space(cobra, dataclasses.replace(base, obstacles=(box,)), goal=(0.3, 0.3, 0.2),
                                resolution=fine)
     assert not covered.reached and "no goal node is free" in covered.reason
     wall = Box((0.05, 0.15, 0.0), (0.6, 0.2, 0.6), "wall")

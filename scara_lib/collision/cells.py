@@ -183,60 +183,111 @@ def collision_masks(robot: Scara, grid: WorkspaceGrid, obstacles: np.ndarray, *,
     ik = column_ik(robot, grid) if ik is None else ik
     col_ok = ik.reason == IKReason.OK                                   # (2, F, C)
     free = col_ok[..., None] & ik.d_ok[None, None, None, :] & ~obstacles[None]
-    y_f, x_c, z_h = grid.axes_0()
     occupied = obstacles
-
     # -- links 1 and 2: horizontal capsules, depend on (f, c) and the solution only
-    t1 = np.where(col_ok, ik.theta1, 0.0)
-    t2 = np.where(col_ok, ik.theta2, 0.0)
-    segs = robot.link_segments(t1, t2, 0.0)
-    arm_hit = np.zeros((2, F, C), dtype=bool)
-    for name, cap in robot.links.items():
-        if cap.frame not in (1, 2):
-            continue
-        p0, p1, r = segs[name]
-        z_link = float(p0[0, 0, 0, 2])
-        # per obstacle column, the largest horizontal slack r² - Δz² over its obstacle layers
-        dz2 = (z_h - z_link) ** 2
-        slack = np.where(occupied & (dz2 <= r * r + EPS2)[None, None, :], r * r - dz2[None, None, :], -np.inf)
-        slack = slack.max(axis=2)                                       # (F, C)
-        of, oc = np.nonzero(np.isfinite(slack))
-        if of.size == 0:
-            continue
-        ox, oy, os2 = x_c[oc], y_f[of], slack[of, oc] + EPS2
-        kk, ff, cc = np.nonzero(col_ok & ~arm_hit)
-        if kk.size == 0:
-            continue
-        ax, ay = p0[kk, ff, cc, 0], p0[kk, ff, cc, 1]
-        bx, by = p1[kk, ff, cc, 0], p1[kk, ff, cc, 1]
-        hit = np.zeros(kk.size, dtype=bool)
-        step = max(1, chunk // max(1, of.size))
-        for i in range(0, kk.size, step):
-            s = slice(i, i + step)
-            d2 = _seg_dist2(ox[None, :], oy[None, :], ax[s, None], ay[s, None], bx[s, None], by[s, None])
-            hit[s] = np.any(d2 <= os2[None, :], axis=1)
-        arm_hit[kk[hit], ff[hit], cc[hit]] = True
-    free &= ~arm_hit[..., None]
-
+    free &= ~_arm_collisions(robot, grid, occupied, ik, col_ok, chunk)[..., None]
     # -- the quill: vertical capsule above the end effector, the same for both solutions
     cap = robot.links.get("link3")
     if cap is not None:
         # frame 3 has z pointing down: frame-0 heights z_ee - p.z
         lo = -max(cap.p0[2], cap.p1[2])
         hi = -min(cap.p0[2], cap.p1[2])
-        quill_hit = _quill_collisions(occupied, grid, lo, hi, cap.radius)
-        free &= ~quill_hit[None]
+        free &= ~_quill_collisions(occupied, grid, lo, hi, cap.radius)[None]
     return free
+
+
+def _arm_collisions(robot: Scara, grid: WorkspaceGrid, occupied: np.ndarray, ik: ColumnIK,
+                    col_ok: np.ndarray, chunk: int) -> np.ndarray:
+    """(2, F, C) True where link 1 or link 2 of that solution has an obstacle cell's
+    centre inside its capsule.
+
+    A link is horizontal, so an obstacle column (f', c') matters only through its
+    largest horizontal slack ``r² - Δz²`` over its obstacle layers; the test is then
+    a point-segment distance in the plane, ``d² <= slack + EPS2``.  Only the
+    configurations whose segment's bounding box, grown by the largest slack's root
+    and two cells, holds an obstacle column can pass it (a summed-area table counts
+    them); the exact test runs on those alone, in chunks of ``chunk`` pairs.
+    """
+    F, C, H = grid.shape
+    y_f, x_c, z_h = grid.axes_0()
+    arm_hit = np.zeros((2, F, C), dtype=bool)
+    kk, ff, cc = np.nonzero(col_ok)                 # the configurations to test
+    if kk.size == 0:
+        return arm_hit
+    t1, t2 = ik.theta1[kk, ff, cc], ik.theta2[kk, ff, cc]
+    s = grid.relation
+    # index-space maps of frame-0 x and y (columns c follow x, rows f follow y)
+    sx = (x_c[-1] - x_c[0]) / (C - 1) if C > 1 else s
+    sy = (y_f[-1] - y_f[0]) / (F - 1) if F > 1 else s
+    for cap in robot.links.values():
+        if cap.frame not in (1, 2):
+            continue
+        r = cap.radius
+        # the link's height, from the first column's configuration as the grid-wide test does
+        T0 = robot.frame(cap.frame, np.where(col_ok[0, 0, 0], ik.theta1[0, 0, 0], 0.0),
+                         np.where(col_ok[0, 0, 0], ik.theta2[0, 0, 0], 0.0), 0.0)
+        z_link = float((T0[..., :3, :3] @ np.asarray(cap.p0, float) + T0[..., :3, 3])[2])
+        # per obstacle column, the largest horizontal slack r² - Δz² over its obstacle layers
+        dz2 = (z_h - z_link) ** 2
+        layers = np.flatnonzero(dz2 <= r * r + EPS2)
+        if layers.size == 0:
+            continue
+        slack = np.where(occupied[:, :, layers], r * r - dz2[layers][None, None, :], -np.inf).max(axis=2)
+        obst = np.isfinite(slack)
+        of, oc = np.nonzero(obst)
+        if of.size == 0:
+            continue
+        ox, oy, os2 = x_c[oc], y_f[of], slack[of, oc] + EPS2
+        todo = np.flatnonzero(~arm_hit[kk, ff, cc])
+        if todo.size == 0:
+            continue
+        T = robot.frame(cap.frame, t1[todo], t2[todo], 0.0)
+        p0 = T[..., :3, :3] @ np.asarray(cap.p0, float) + T[..., :3, 3]
+        p1 = T[..., :3, :3] @ np.asarray(cap.p1, float) + T[..., :3, 3]
+        ax, ay, bx, by = p0[:, 0], p0[:, 1], p1[:, 0], p1[:, 1]
+        # cheap necessary condition: an obstacle column in the grown bounding box
+        grow = math.sqrt(float(os2.max())) / s + 2.0
+        ca, cb = (ax - x_c[0]) / sx, (bx - x_c[0]) / sx
+        fa, fb = (ay - y_f[0]) / sy, (by - y_f[0]) / sy
+        c_lo = np.clip(np.floor(np.minimum(ca, cb) - grow), 0, C).astype(np.intp)
+        c_hi = np.clip(np.ceil(np.maximum(ca, cb) + grow) + 1, 0, C).astype(np.intp)
+        f_lo = np.clip(np.floor(np.minimum(fa, fb) - grow), 0, F).astype(np.intp)
+        f_hi = np.clip(np.ceil(np.maximum(fa, fb) + grow) + 1, 0, F).astype(np.intp)
+        sat = np.zeros((F + 1, C + 1), dtype=np.int64)
+        sat[1:, 1:] = obst.cumsum(axis=0).cumsum(axis=1)
+        count = sat[f_hi, c_hi] - sat[f_lo, c_hi] - sat[f_hi, c_lo] + sat[f_lo, c_lo]
+        near = np.flatnonzero(count > 0)
+        if near.size == 0:
+            continue
+        ax, ay, bx, by = ax[near], ay[near], bx[near], by[near]
+        hit = np.zeros(near.size, dtype=bool)
+        step = max(1, chunk // max(1, of.size))
+        for i in range(0, near.size, step):
+            sl = slice(i, i + step)
+            d2 = _seg_dist2(ox[None, :], oy[None, :], ax[sl, None], ay[sl, None], bx[sl, None], by[sl, None])
+            hit[sl] = np.any(d2 <= os2[None, :], axis=1)
+        sel = todo[near[hit]]
+        arm_hit[kk[sel], ff[sel], cc[sel]] = True
+    return arm_hit
 
 
 def _quill_collisions(occupied: np.ndarray, grid: WorkspaceGrid, lo: float, hi: float, r: float) -> np.ndarray:
     """(F, C, H) True where a vertical capsule from z_ee + lo to z_ee + hi
-    (radius r) above the cell's centre meets an obstacle cell or leaves the matrix."""
+    (radius r) above the cell's centre meets an obstacle cell or leaves the matrix.
+
+    The capsule over cell (f, c, h) holds the centres of the cells (f + u, c + v,
+    h + k) with ``kmin(u, v) <= k <= kmax(u, v)`` (a window of layers that narrows
+    as the horizontal offset grows).  Out of the matrix counts as obstacle, so:
+
+    * a layer h is hit in every column when a window leaves the layers 0..H-1;
+    * a column is hit on every layer when an offset leaves the matrix sideways;
+    * an obstacle run of layers a..b in column (f', c') hits the column
+      (f' - u, c' - v) on the layers ``a - kmax .. b - kmin`` (one interval per
+      run and offset, merged with a difference array along h).
+    """
     F, C, H = grid.shape
     s, dz = grid.relation, grid.dz
     m = int(math.floor(r / s + 1e-9))
-    # out of the matrix counts as obstacle: pad every side
-    kmin_all, kmax_all = [], []
     offsets = []
     for u in range(-m, m + 1):
         for v in range(-m, m + 1):
@@ -246,20 +297,41 @@ def _quill_collisions(occupied: np.ndarray, grid: WorkspaceGrid, lo: float, hi: 
             w = math.sqrt(r * r + EPS2 - h2)
             kmin = math.ceil((lo - w) / dz - 1e-9)
             kmax = math.floor((hi + w) / dz + 1e-9)
-            offsets.append((u, v, kmin, kmax))
-            kmin_all.append(kmin)
-            kmax_all.append(kmax)
-    pad_lo, pad_hi = max(0, -min(kmin_all)), max(0, max(kmax_all))
-    occ = np.ones((F + 2 * m, C + 2 * m, H + pad_lo + pad_hi), dtype=bool)
-    occ[m:m + F, m:m + C, pad_lo:pad_lo + H] = occupied
-    # prefix sums along h: obstacles in layers [h + kmin, h + kmax] of a column
-    cs = np.zeros(occ.shape[:2] + (occ.shape[2] + 1,), dtype=np.int32)
-    np.cumsum(occ, axis=2, out=cs[..., 1:])
+            if kmin <= kmax:                    # an empty window of layers never hits
+                offsets.append((u, v, kmin, kmax))
     hit = np.zeros((F, C, H), dtype=bool)
-    hh = np.arange(H) + pad_lo
-    for u, v, kmin, kmax in offsets:
-        block = cs[m + u:m + u + F, m + v:m + v + C]
-        hit |= (block[..., hh + kmax + 1] - block[..., hh + kmin]) > 0
+    if not offsets:
+        return hit
+    off = np.array(offsets, dtype=np.int64)                       # (n, 4): u, v, kmin, kmax
+    hh = np.arange(H)
+    hit[:, :, (hh < -off[:, 2].min()) | (hh > H - 1 - off[:, 3].max())] = True
+    side = np.zeros((F, C), dtype=bool)
+    for u, v in off[:, :2].tolist():
+        side[:max(0, -u), :] = True
+        side[F - max(0, u):, :] = True
+        side[:, :max(0, -v)] = True
+        side[:, C - max(0, v):] = True
+    hit[side] = True
+    # obstacle runs of layers, column by column (only the columns holding one)
+    flat = occupied.reshape(F * C, H)
+    cols = np.flatnonzero(flat.any(axis=1))
+    if cols.size == 0:
+        return hit
+    edge = np.diff(flat[cols].astype(np.int8), axis=1, prepend=0, append=0)
+    ri, a = np.nonzero(edge == 1)                                 # run starts (row-major order)
+    _, b = np.nonzero(edge == -1)                                 # one past each run's end
+    fr, cr = np.divmod(cols[ri], C)
+    u, v, kmin, kmax = (x[:, None] for x in off.T)
+    ft, ct = fr[None, :] - u, cr[None, :] - v                     # (n_offsets, n_runs)
+    h_lo = np.maximum(a[None, :] - kmax, 0)
+    h_hi = np.minimum(b[None, :] - 1 - kmin, H - 1)
+    ok = (ft >= 0) & (ft < F) & (ct >= 0) & (ct < C) & (h_lo <= h_hi)
+    target = (ft * C + ct)[ok]
+    tgt, ti = np.unique(target, return_inverse=True)
+    diff = np.zeros((tgt.size, H + 1), dtype=np.int32)
+    np.add.at(diff, (ti, h_lo[ok]), 1)
+    np.add.at(diff, (ti, h_hi[ok] + 1), -1)
+    hit.reshape(F * C, H)[tgt] |= np.cumsum(diff[:, :H], axis=1) > 0
     return hit
 
 
