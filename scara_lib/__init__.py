@@ -14,6 +14,8 @@ Flood Fill Algorithm*, one module per idea:
 ``collision``         the cell model, exact clearance, the executed motion, safe masks
 ``planner``           the dual-grid modified flood fill for the SCARA (Steps 1-7)
 ``reference_planner`` Steps 1-7 written literally (the planner's oracle)
+``cspace``            beyond the paper: the flood fill in joint space (``reference_cspace``: its oracle)
+``timing``            beyond the paper: the time of every waypoint within the joints' limits
 ``plotting``          drawings (never plan); ``widgets`` wire the two together
 ``exercises``         the notebooks' self-checks; ``release`` the student release;
                       ``execute_notebooks`` re-executes the stored outputs

@@ -5,18 +5,29 @@ Usage::
     python -m scara_lib.release <out_dir> [--source notebooks/]
 
 Every notebook (``*.ipynb``) of the source folder (default: the repository's
-``notebooks/``) is written to ``out_dir`` with, as nbgrader does:
+``notebooks/``) is written to ``out_dir`` with the stubs ``nbgrader generate_assignment``
+writes (tests/ecosystem/test_nbgrader.py compares the two):
 
 * in code cells, every block between ``### BEGIN SOLUTION`` and ``### END SOLUTION``
   (marker lines included) replaced by ``# YOUR CODE HERE`` and
   ``raise NotImplementedError()`` at the indentation of the ``### BEGIN SOLUTION``
   line;
 * in markdown cells, every such block replaced by ``YOUR ANSWER HERE``;
-* the outputs and execution counts of the code cells that held a solution cleared.
+* a cell marked as an nbgrader answer (``metadata.nbgrader.solution``) without markers
+  replaced whole by the stub;
+* every block between ``### BEGIN HIDDEN TESTS`` and ``### END HIDDEN TESTS`` removed;
+* the outputs and execution counts of the code cells that held a solution (or hidden
+  tests) cleared;
+* the cells nbgrader locks made undeletable (answer cells) or read-only too (grade and
+  read-only cells: ``deletable`` / ``editable`` false), as nbgrader does.
 
-Everything else is kept as it is (the JSON is written the way nbformat writes it, so
-an untouched notebook comes out byte for byte identical).  The source notebooks are
-only read.  ``out_dir`` must not be the source folder.  Running twice gives
+Everything else is kept as it is, the other cells' outputs (figures) included, where
+nbgrader clears them all (the JSON is written the way nbformat writes it, so an untouched
+notebook comes out byte for byte identical).  Markers outside nbgrader answer cells are
+stubbed too (nbgrader refuses them).  A line that nbgrader would take for a marker (it
+contains ``BEGIN SOLUTION``, ``END SOLUTION`` or ``BEGIN`` / ``END HIDDEN TESTS``) or that
+looks like one (``## begin solution``) but is not exactly a marker is an error.  The source
+notebooks are only read.  ``out_dir`` must not be the source folder.  Running twice gives
 identical files.
 
 Examples
@@ -35,10 +46,12 @@ import sys
 import tempfile
 from pathlib import Path
 
-__all__ = ["BEGIN", "END", "strip_solutions", "release_notebook", "release", "main", "NOTEBOOKS_DIR"]
+__all__ = ["BEGIN", "END", "BEGIN_HIDDEN", "END_HIDDEN", "strip_solutions", "release_notebook", "release", "main", "NOTEBOOKS_DIR"]
 
 BEGIN = "### BEGIN SOLUTION"
 END = "### END SOLUTION"
+BEGIN_HIDDEN = "### BEGIN HIDDEN TESTS"
+END_HIDDEN = "### END HIDDEN TESTS"
 CODE_STUB = ("# YOUR CODE HERE", "raise NotImplementedError()")
 MARKDOWN_STUB = ("YOUR ANSWER HERE",)
 #: the repository's notebooks folder
@@ -52,23 +65,35 @@ class ReleaseError(ValueError):
 #: a line that looks like a solution marker: ``# begin solution``, ``## BEGIN SOLUTION``,
 #: ``### BEGIN_SOLUTION``, ``### END SOLUTION!`` ...  Only the exact markers are markers;
 #: anything else that matches is an error, so that no solution leaks into the release
-_LOOKS_LIKE_MARKER = re.compile(r"^\s*(?:#|//|<!--)*\s*(begin|end)[\s_-]*solution", re.IGNORECASE)
+_LOOKS_LIKE_MARKER = re.compile(r"^\s*(?:#|//|<!--)*\s*(begin|end)[\s_-]*(solution|hidden[\s_-]*tests?)",
+                                re.IGNORECASE)
+#: what nbgrader takes for a marker: any line that *contains* its delimiters
+_NBGRADER_DELIMITERS = {"BEGIN SOLUTION": BEGIN, "END SOLUTION": END,
+                        "BEGIN HIDDEN TESTS": BEGIN_HIDDEN, "END HIDDEN TESTS": END_HIDDEN}
 
 
 def _check_marker(line: str, where: str, n: int) -> None:
     marker = line.strip()
-    if marker in (BEGIN, END):
+    if marker in (BEGIN, END, BEGIN_HIDDEN, END_HIDDEN):
         return
+    exact = next((m for d, m in _NBGRADER_DELIMITERS.items() if d in line), None)
     m = _LOOKS_LIKE_MARKER.match(line)
-    if m:
-        exact = BEGIN if m.group(1).lower() == "begin" else END
+    if m and exact is None:
+        hidden = not m.group(2).lower().startswith("solution")
+        exact = {(False, "begin"): BEGIN, (False, "end"): END,
+                 (True, "begin"): BEGIN_HIDDEN, (True, "end"): END_HIDDEN}[hidden, m.group(1).lower()]
+    if exact is not None:
         raise ReleaseError(f"{where}, line {n}: {marker!r} looks like a solution marker but is not "
                            f"exactly {exact!r} (nothing was written: fix the marker, or the solution "
                            "would be handed to the students)")
 
 
-def strip_solutions(lines: list[str], stub=CODE_STUB, where: str = "cell") -> list[str]:
-    """Replace every ``BEGIN``/``END SOLUTION`` block of ``lines`` (no line ends) by ``stub``.
+def strip_solutions(lines: list[str], stub=CODE_STUB, where: str = "cell", *, begin: str = BEGIN,
+                    end: str = END) -> list[str]:
+    """Replace every ``begin``/``end`` block of ``lines`` (no line ends) by ``stub``.
+
+    ``begin`` and ``end`` are the solution markers by default; the hidden tests are
+    removed with ``begin=BEGIN_HIDDEN, end=END_HIDDEN, stub=()``.
 
     Raises
     ------
@@ -80,20 +105,20 @@ def strip_solutions(lines: list[str], stub=CODE_STUB, where: str = "cell") -> li
     for n, line in enumerate(lines, start=1):
         _check_marker(line, where, n)
         marker = line.strip()
-        if marker == BEGIN:
+        if marker == begin:
             if inside:
-                raise ReleaseError(f"{where}, line {n}: nested '{BEGIN}'")
+                raise ReleaseError(f"{where}, line {n}: nested '{begin}'")
             inside = True
             indent = line[: len(line) - len(line.lstrip())]
             out.extend(indent + s for s in stub)
-        elif marker == END:
+        elif marker == end:
             if not inside:
-                raise ReleaseError(f"{where}, line {n}: '{END}' without '{BEGIN}'")
+                raise ReleaseError(f"{where}, line {n}: '{end}' without '{begin}'")
             inside = False
         elif not inside:
             out.append(line)
     if inside:
-        raise ReleaseError(f"{where}: '{BEGIN}' is never closed by '{END}'")
+        raise ReleaseError(f"{where}: '{begin}' is never closed by '{end}'")
     return out
 
 
@@ -117,30 +142,62 @@ def _set_source(cell, lines: list[str]) -> None:
         cell["source"] = text
 
 
+def _nbgrader(cell) -> dict:
+    meta = cell.get("metadata")
+    nbg = meta.get("nbgrader") if isinstance(meta, dict) else None
+    return nbg if isinstance(nbg, dict) else {}
+
+
+def _lock(cell) -> None:
+    """nbgrader's LockCells: answer cells undeletable, grade and read-only cells read-only too."""
+    nbg = _nbgrader(cell)
+    if nbg.get("solution"):
+        cell["metadata"]["deletable"] = False
+    elif nbg.get("grade") or nbg.get("locked"):
+        cell["metadata"]["deletable"] = False
+        cell["metadata"]["editable"] = False
+
+
 def release_notebook(nb: dict, name: str = "notebook") -> tuple[dict, int]:
-    """The student version of one notebook (a JSON dict); returns it and the number of blocks."""
+    """The student version of one notebook (a JSON dict); returns it and the number of blocks
+    (solution blocks, and answer cells replaced whole)."""
     if not isinstance(nb, dict) or not isinstance(nb.get("cells"), list):
         raise ReleaseError(f"{name}: not a notebook (no list of cells)")
     n_blocks = 0
     for i, cell in enumerate(nb["cells"]):
         if not isinstance(cell, dict):
             raise ReleaseError(f"{name}, cell {i}: not a notebook cell (a {type(cell).__name__})")
-        lines = _source_lines(cell, f"{name}, cell {i}")
+        where = f"{name}, cell {i}"
+        lines = _source_lines(cell, where)
         for n, line in enumerate(lines, start=1):
-            _check_marker(line, f"{name}, cell {i}", n)
-        if not any(ln.strip() == BEGIN for ln in lines):
-            if any(ln.strip() == END for ln in lines):
-                raise ReleaseError(f"{name}, cell {i}: '{END}' without '{BEGIN}'")
-            continue
+            _check_marker(line, where, n)
+        stripped = [ln.strip() for ln in lines]
         kind = cell.get("cell_type")
-        if kind not in ("code", "markdown"):
-            raise ReleaseError(f"{name}, cell {i}: solution markers in a {kind} cell")
-        stub = CODE_STUB if kind == "code" else MARKDOWN_STUB
-        _set_source(cell, strip_solutions(lines, stub, where=f"{name}, cell {i}"))
-        n_blocks += sum(1 for ln in lines if ln.strip() == BEGIN)
-        if kind == "code":
-            cell["outputs"] = []
-            cell["execution_count"] = None
+        changed = False
+        if BEGIN_HIDDEN in stripped or END_HIDDEN in stripped:
+            if kind not in ("code", "markdown"):
+                raise ReleaseError(f"{where}: hidden-test markers in a {kind} cell")
+            lines = strip_solutions(lines, (), where=where, begin=BEGIN_HIDDEN, end=END_HIDDEN)
+            changed = True
+        answer = bool(_nbgrader(cell).get("solution"))
+        if BEGIN in stripped or END in stripped or (answer and kind in ("code", "markdown")):
+            if kind not in ("code", "markdown"):
+                raise ReleaseError(f"{where}: solution markers in a {kind} cell")
+            stub = CODE_STUB if kind == "code" else MARKDOWN_STUB
+            if BEGIN in stripped or END in stripped:
+                lines = strip_solutions(lines, stub, where=where)
+                n_blocks += stripped.count(BEGIN)
+            else:                       # an nbgrader answer cell without markers: all of it
+                lines = list("\n".join(stub).split("\n"))
+                n_blocks += 1
+            changed = True
+        if changed:
+            _set_source(cell, lines)
+            if kind == "code":
+                cell["outputs"] = []
+                cell["execution_count"] = None
+        if _nbgrader(cell):
+            _lock(cell)
     return nb, n_blocks
 
 

@@ -115,9 +115,10 @@ def _moves_26() -> np.ndarray:
 MOVES_26 = _moves_26()
 
 #: bytes the search needs per cell on top of the masks (two states per cell: cost, parent, switches,
-#: closed and free flags, the heuristic, the heap's entries and the Python objects they hold);
-#: an upper estimate of the peak measured with tracemalloc
-SEARCH_BYTES_PER_CELL = 320
+#: closed and free flags, the heuristic and its temporaries, the heap's entries): the peak measured
+#: with tracemalloc on the bundled scenes is 60-65 B (Dijkstra) and about 100 B (A*); the rest is
+#: room for a large heap
+SEARCH_BYTES_PER_CELL = 192
 
 _SLACK = 1e-9          # metres: certificates never rest on a rounding error
 

@@ -280,33 +280,61 @@ def fetch_assets(static_dir, *, assets=ASSETS, cache_dir=None, registry=None,
 
 
 # --------------------------------------------------------------- answers and their outputs
+#: nbgrader's hidden tests: removed by the release, never shown
+BEGIN_HIDDEN, END_HIDDEN = "### BEGIN HIDDEN TESTS", "### END HIDDEN TESTS"
+_BLOCKS = ((BEGIN, END), (BEGIN_HIDDEN, END_HIDDEN))
+_MARKERS = frozenset(m for pair in _BLOCKS for m in pair)
+
+
 def _text(src) -> str:
     return "".join(src) if isinstance(src, list) else (src or "")
 
 
-def _solution_lines(lines: list[str]) -> set[int]:
-    """1-based numbers of the lines of every solution block, markers included."""
-    inside, out = False, set()
-    for n, line in enumerate(lines, start=1):
-        if line.strip() == BEGIN:
-            inside = True
-        if inside:
-            out.add(n)
-        if line.strip() == END:
-            inside = False
+def _nbgrader(cell) -> dict:
+    meta = cell.get("metadata")
+    nbg = meta.get("nbgrader") if isinstance(meta, dict) else None
+    return nbg if isinstance(nbg, dict) else {}
+
+
+def _is_answer_cell(cell) -> bool:
+    """An nbgrader answer cell: the release replaces it whole, markers or not."""
+    return bool(_nbgrader(cell).get("solution"))
+
+
+def _solution_lines(lines: list[str], cell=None) -> set[int]:
+    """1-based numbers of the lines that are the instructor's: every solution and hidden-tests
+    block, markers included, or every line of an nbgrader answer cell without markers."""
+    out = set()
+    for begin, end in _BLOCKS:
+        inside = False
+        for n, line in enumerate(lines, start=1):
+            if line.strip() == begin:
+                inside = True
+            if inside:
+                out.add(n)
+            if line.strip() == end:
+                inside = False
+    if not out and cell is not None and _is_answer_cell(cell):
+        out = set(range(1, len(lines) + 1))
     return out
 
 
+def _has_solution(lines: list[str], cell) -> bool:
+    return _is_answer_cell(cell) or any(ln.strip() == BEGIN for ln in lines)
+
+
 def _parse(src: str):
+    """``(tree, magic)``: the cell's syntax tree (None if it is not Python even for IPython),
+    and whether IPython syntax (``%magic``, ``!shell``) had to be transformed first."""
     try:
-        return ast.parse(src)
+        return ast.parse(src), False
     except SyntaxError:
         pass
-    try:   # IPython syntax (%magic, !shell): IPython's own transformation, as the kernel does
+    try:   # IPython's own transformation, as the kernel does
         from IPython.core.inputtransformer2 import TransformerManager
-        return ast.parse(TransformerManager().transform_cell(src))
+        return ast.parse(TransformerManager().transform_cell(src)), True
     except Exception:
-        return None
+        return None, True
 
 
 def _bound(stmt) -> set[str]:
@@ -331,14 +359,16 @@ def _bound(stmt) -> set[str]:
 
 
 _WORD = re.compile(r"[A-Za-z_]\w*")
+_UUID = re.compile(r"[0-9a-f]{8}-[0-9a-f]{4}-4[0-9a-f]{3}-[89ab][0-9a-f]{3}-[0-9a-f]{12}")
 
 
 def answer_dependent_cells(nb: dict) -> tuple[set[int], set[int]]:
     """The solution cells of a *source* notebook and the code cells that use an answer.
 
-    A name is an answer when a statement that overlaps a solution block binds it (the
-    ``def`` around the block, an assignment inside it); a later code cell that reads
-    such a name uses the answer, and the names it binds are answers in turn.
+    A name is an answer when a statement that overlaps a solution block (or lies in an
+    nbgrader answer cell) binds it: the ``def`` around the block, an assignment inside
+    it.  A later code cell that reads such a name uses the answer, and the names it binds
+    are answers in turn; an nbgrader grade cell always does.
 
     Returns
     -------
@@ -360,13 +390,14 @@ def answer_dependent_cells(nb: dict) -> tuple[set[int], set[int]]:
     for i, cell in enumerate(nb.get("cells", [])):
         src = _text(cell.get("source"))
         lines = src.split("\n")
-        block = _solution_lines(lines)
-        if block:
+        is_solution = _has_solution(lines, cell)
+        block = _solution_lines(lines, cell) if is_solution else set()
+        if is_solution:
             solution.add(i)
         if cell.get("cell_type") != "code":
             continue
-        tree = _parse(src)
-        if block:
+        tree, magic = _parse(src)
+        if is_solution:
             if tree is None:   # not Python: every name the cell assigns or defines
                 answers |= set(re.findall(r"^\s*(?:def|class)\s+([A-Za-z_]\w*)", src, re.M))
                 answers |= set(re.findall(r"^([A-Za-z_]\w*)\s*=", src, re.M))
@@ -376,14 +407,17 @@ def answer_dependent_cells(nb: dict) -> tuple[set[int], set[int]]:
                 if span & block:
                     answers |= _bound(stmt)
             continue
-        if not answers:
+        grade = bool(_nbgrader(cell).get("grade"))
+        if not answers and not grade:
             continue
         if tree is None:
             used, bound = set(_WORD.findall(src)), set(re.findall(r"^([A-Za-z_]\w*)\s*=", src, re.M))
         else:
             used = {n.id for n in ast.walk(tree) if isinstance(n, ast.Name)}
+            if magic:   # a magic's argument is a string in the tree: ``%time f(3)``
+                used |= set(_WORD.findall(src))
             bound = set().union(*(_bound(s) for s in tree.body)) if tree.body else set()
-        if used & answers:
+        if used & answers or grade:
             dependent.add(i)
             answers |= bound
     return solution, dependent
@@ -423,7 +457,7 @@ def _reading_notebook(source_nb: dict, released: dict, name: str) -> dict:
             raise SiteError(f"{name}, cell {i}: the release's cell id {r['id']!r} is not the source's "
                             f"{s['id']!r}")
         text = _text(r.get("source"))
-        if any(ln.strip() in (BEGIN, END) for ln in text.split("\n")):
+        if any(ln.strip() in _MARKERS for ln in text.split("\n")):
             raise SiteError(f"{name}, cell {i}: the release still holds a solution marker")
         if r.get("cell_type") != "code":
             continue
@@ -447,9 +481,9 @@ def _solution_fingerprints(source_nb: dict) -> tuple[set[str], set[tuple]]:
     code_lines, prose = set(), []
     for cell in source_nb.get("cells", []):
         lines = _text(cell.get("source")).split("\n")
-        block = _solution_lines(lines)
+        block = _solution_lines(lines, cell)
         for n, line in enumerate(lines, start=1):
-            if n in block and line.strip() not in (BEGIN, END):
+            if n in block and line.strip() not in _MARKERS:
                 (code_lines.add(line.strip()) if cell.get("cell_type") == "code" else prose.append(line))
             else:
                 outside_lines.add(line.strip())
@@ -651,7 +685,13 @@ def _postprocess(page_html: str, *, page: _Page, base_dir: Path, targets: dict[P
     _check_page(soup, page.name)
     if source_nb is not None:
         _check_no_solution(soup, source_nb, page.name)
-    return str(soup)
+    # nbconvert names each widget view's element with a random uuid4: numbered instead,
+    # so that two builds give the same files
+    views = [d["id"] for d in soup.select("div.jupyter-widgets[id]") if _UUID.fullmatch(d["id"])]
+    text = str(soup)
+    for n, uid in enumerate(views, start=1):
+        text = text.replace(uid, f"scara-widget-view-{n}")
+    return text
 
 
 def _check_page(soup, name: str) -> None:

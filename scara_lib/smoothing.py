@@ -38,11 +38,11 @@ certified shortcut or one of the input's own motions).
 Examples
 --------
 >>> from scara_lib import load_robot, load_scene, plan
->>> robot, scene = load_robot("cobra600"), load_scene("fig08_environment")
+>>> robot, scene = load_robot("paper_scara"), load_scene("fig14_path_b")
 >>> path = plan(robot, scene, safe=True)
 >>> short = shortcut(robot, scene, path.joints)
->>> len(path.joints), len(short.joints), short.clearance >= 0
-(40, 3, True)
+>>> len(path.joints), short.kept.tolist(), short.clearance >= 0
+(78, [0, 59, 64, 67, 77], True)
 >>> bool(short.joint_travel_after.sum() < short.joint_travel_before.sum())
 True
 """

@@ -3,14 +3,17 @@
 The release replaces every solution block by ``raise NotImplementedError()``, clears the
 outputs of those cells, keeps everything else, never touches the source notebooks, is
 idempotent and refuses to write into the notebooks folder.  The last test executes the
-student release: only the stub cells fail (with NotImplementedError) and every self-check
-prints its report.
+student release: only the stub cells fail (with NotImplementedError) and the grade cells
+(every self-check prints its report, then ``.assert_ok()`` raises AssertionError).  The
+notebooks carry nbgrader's cell metadata: tests/ecosystem/test_nbgrader.py checks that
+nbgrader itself writes the same stubs.
 """
 from __future__ import annotations
 
 import hashlib
 import json
 import os
+import re
 import subprocess
 import sys
 from concurrent.futures import ThreadPoolExecutor
@@ -155,15 +158,76 @@ def test_release_changes_only_the_solution_cells(released):
         assert {k: v for k, v in src.items() if k != "cells"} == {k: v for k, v in rel.items() if k != "cells"}
         assert len(src["cells"]) == len(rel["cells"])
         for a, b in zip(src["cells"], rel["cells"]):
+            nbg = a["metadata"].get("nbgrader", {})
+            # nbgrader's LockCells: answers undeletable, grade and read-only cells read-only too
+            lock = ({"deletable": False} if nbg.get("solution") else
+                    {"deletable": False, "editable": False} if nbg.get("grade") or nbg.get("locked") else {})
+            assert b["metadata"] == {**a["metadata"], **lock}
             if not _has_solution(a):
-                assert a == b
+                assert {**a, "metadata": None} == {**b, "metadata": None}
                 continue
-            assert {k: v for k, v in a.items() if k not in ("source", "outputs", "execution_count")} == \
-                   {k: v for k, v in b.items() if k not in ("source", "outputs", "execution_count")}
+            assert {k: v for k, v in a.items() if k not in ("source", "outputs", "execution_count", "metadata")} == \
+                   {k: v for k, v in b.items() if k not in ("source", "outputs", "execution_count", "metadata")}
             if a["cell_type"] == "code":
                 assert b["outputs"] == [] and b["execution_count"] is None
                 assert "raise NotImplementedError()" in "".join(b["source"])
                 assert "# YOUR CODE HERE" in "".join(b["source"])
+
+
+def test_every_answer_and_check_carries_nbgrader_metadata():
+    """Every solution block is in an nbgrader answer cell, every self-check is a locked grade
+    cell that asserts (points by difficulty: easy 1, medium 2, hard 3), grade ids are unique."""
+    ids = set()
+    for p in SOURCES:
+        label = None
+        for i, cell in enumerate(json.loads(p.read_text(encoding="utf-8"))["cells"]):
+            src = "".join(cell["source"])
+            nbg = cell["metadata"].get("nbgrader")
+            heading = re.match(r"#+ Exercise \d+ \((easy|medium|hard)\)", src)
+            label = heading.group(1) if heading and cell["cell_type"] == "markdown" else label
+            if nbg:
+                assert nbg["schema_version"] == 3 and not nbg["task"], (p.name, i)
+                assert nbg["grade_id"] not in ids and re.fullmatch(r"[A-Za-z0-9_-]+", nbg["grade_id"]), nbg
+                ids.add(nbg["grade_id"])
+            if _has_solution(cell):
+                assert nbg and nbg["solution"] and not nbg["locked"], (p.name, i)
+                # code answers are autograded by their check; a written answer is graded by hand
+                assert nbg["grade"] == (cell["cell_type"] == "markdown"), (p.name, i)
+            elif cell["cell_type"] == "code" and src.lstrip().startswith("check_"):
+                assert re.fullmatch(r"check_\w+\(\w+\)\.assert_ok\(\)", src.strip()), src
+                assert nbg and nbg["grade"] and nbg["locked"] and not nbg["solution"], (p.name, i)
+                assert nbg["points"] == {"easy": 1, "medium": 2, "hard": 3}[label], (p.name, i, label)
+            else:
+                assert not nbg or (nbg["locked"] and not nbg["grade"] and not nbg["solution"]), (p.name, i)
+    assert len([g for g in ids if g.endswith("_check")]) >= 20
+
+
+def test_answer_cells_without_markers_and_hidden_tests_as_nbgrader(tmp_path):
+    """An nbgrader answer cell without markers becomes the stub whole, hidden tests go, as
+    nbgrader generate_assignment does; near-misses of the hidden-test markers are errors."""
+    src = tmp_path / "src"
+    src.mkdir()
+    meta = {"nbgrader": {"solution": True, "grade": False, "locked": False, "grade_id": "a", "schema_version": 3}}
+    grade = {"nbgrader": {"solution": False, "grade": True, "locked": True, "points": 1, "grade_id": "b",
+                          "schema_version": 3}}
+    nb = {"cells": [
+        {"cell_type": "code", "id": "a", "metadata": meta, "execution_count": 1,
+         "outputs": [{"name": "stdout", "output_type": "stream", "text": ["42\n"]}], "source": "answer = 42"},
+        {"cell_type": "code", "id": "b", "metadata": grade, "execution_count": 2, "outputs": [],
+         "source": "assert answer > 0\n### BEGIN HIDDEN TESTS\nassert answer == 42\n### END HIDDEN TESTS"}],
+        "metadata": {}, "nbformat": 4, "nbformat_minor": 5}
+    (src / "x.ipynb").write_text(json.dumps(nb))
+    (out,) = R.release(tmp_path / "out", source=src)
+    a, b = json.loads(out.read_text(encoding="utf-8"))["cells"]
+    assert a["source"] == "# YOUR CODE HERE\nraise NotImplementedError()" and a["outputs"] == []
+    assert a["metadata"]["deletable"] is False and "editable" not in a["metadata"]
+    assert b["source"] == "assert answer > 0" and b["metadata"]["editable"] is False
+    for bad in ("## BEGIN HIDDEN TESTS", "### begin hidden tests", "x = 1  # END HIDDEN TESTS"):
+        nb["cells"][1]["source"] = f"assert answer\n{bad}\n"
+        (src / "x.ipynb").write_text(json.dumps(nb))
+        with pytest.raises(R.ReleaseError, match="not exactly"):
+            R.release(tmp_path / "out2", source=src)
+    assert not (tmp_path / "out2").exists()
 
 
 def test_release_is_idempotent(released, tmp_path):
@@ -233,10 +297,13 @@ def test_student_release_runs_stubs_fail_and_checks_report(released, tmp_path):
             if "raise NotImplementedError()" in src and "# YOUR CODE HERE" in src:
                 n_stubs += 1
                 assert [e.ename for e in errors] == ["NotImplementedError"], f"{p.name}, cell {i}"
-            else:
-                assert not errors, f"{p.name}, cell {i} failed: {errors[0].ename}: {errors[0].evalue}"
-            if src.strip().startswith("check_"):
+            elif src.strip().startswith("check_"):
+                # a grade cell: the report is printed, then .assert_ok() fails the cell
                 n_checks += 1
                 text = "".join(o.get("text", "") for o in cell.outputs if o.output_type == "stream")
                 assert ("is not implemented yet" in text or "is not set yet" in text), f"{p.name}, cell {i}"
+                assert [e.ename for e in errors] == ["AssertionError"], f"{p.name}, cell {i}"
+                assert text.splitlines()[0] in errors[0].evalue, (text, errors[0].evalue)
+            else:
+                assert not errors, f"{p.name}, cell {i} failed: {errors[0].ename}: {errors[0].evalue}"
     assert n_checks == n_stubs

@@ -66,6 +66,26 @@ class CheckReport:
         """True when every case passed."""
         return self.status == "passed" and self.n_passed == self.n_cases
 
+    def assert_ok(self) -> None:
+        """Raise ``AssertionError`` unless every case passed; the report is already printed.
+
+        The grade cells of the notebooks call it (``check_fill(fill).assert_ok()``): a
+        self-check reports a wrong answer and never raises, so nbgrader's autograder,
+        which gives a test cell its points when it raises nothing, would give an empty
+        stub full marks.  The message is the report's first line.
+
+        Examples
+        --------
+        >>> CheckReport("check_x", 3, 3, None, "passed", "check_x: all 3 cases passed.").assert_ok()
+        >>> CheckReport("check_x", 1, 3, "case 2", "failed", "check_x: 1 of 3 cases passed.\\ncase 2").assert_ok()
+        Traceback (most recent call last):
+        ...
+        AssertionError: check_x: 1 of 3 cases passed.
+        """
+        if not self.ok:
+            first = self.text.splitlines()[0] if self.text.strip() else f"{self.name}: {self.status}"
+            raise AssertionError(first)
+
     def __str__(self) -> str:
         return self.text
 

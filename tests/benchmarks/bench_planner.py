@@ -13,6 +13,10 @@ Prints, as medians of several runs measured in this one process:
 
 Targets: fast >= 300x literal; 2 cm <= 0.05 s; 1 cm <= 0.25 s; peak at 1 cm < 300 MB;
 safe <= 3x paper on the same scene; Cobra 600 at 2 cm in safe mode <= 0.1 s.
+
+4. the targets of issue 12 (item 6), each printed with its value and PASS / FAIL:
+   Cobra 600 full plan (paper mode) at 1 cm <= 0.1 s; at 5 mm <= 1.5 s with a
+   tracemalloc peak < 300 MB.  ``--no-fine`` skips the 5 mm row (it needs ~0.5 GB).
 """
 import argparse
 import dataclasses
@@ -37,6 +41,7 @@ def median_time(fn, repeat):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=5)
+    ap.add_argument("--no-fine", action="store_true", help="skip the 5 mm plan")
     args = ap.parse_args()
     robot, scene = load_robot("cobra600"), load_scene("fig08_environment")
     plan(robot, scene)                                       # build the lambdified functions once
@@ -50,10 +55,12 @@ def main():
     print()
     print(f"{'cells':>6} {'grid':>16} {'iter':>5} {'total':>9} {'discr.':>8} {'masks':>8} {'fill':>8} "
           f"{'backtr.':>8} {'peak MB':>8}  target")
-    for cs, target in ((0.02, 0.05), (0.01, 0.25)):
+    rows = ((0.02, 0.05), (0.01, 0.25)) + (() if args.no_fine else ((0.005, 1.5),))
+    measured = {}
+    for cs, target in rows:
         sc = dataclasses.replace(scene, cell_size=cs, c1=None, c2=None)
         runs = []
-        for _ in range(args.repeat):
+        for _ in range(args.repeat if cs >= 0.01 else max(1, min(args.repeat, 3))):
             t = time.perf_counter()
             r = plan(robot, sc)
             runs.append((time.perf_counter() - t, r.timings))
@@ -63,9 +70,19 @@ def main():
         r = plan(robot, sc)
         peak = tracemalloc.get_traced_memory()[1] / 1e6
         tracemalloc.stop()
-        print(f"{cs * 100:4.0f}cm {str(r.grid.shape):>16} {r.iterations:5d} {total:8.3f}s "
+        measured[cs] = (total, peak)
+        print(f"{cs * 100:4.1f}cm {str(r.grid.shape):>16} {r.iterations:5d} {total:8.3f}s "
               f"{split['discretisation']:7.3f}s {split['masks']:7.3f}s {split['fill']:7.3f}s "
-              f"{split['backtrack']:7.3f}s {peak:8.1f}  <= {target} s" + ("  (< 300 MB)" if cs == 0.01 else ""))
+              f"{split['backtrack']:7.3f}s {peak:8.1f}  <= {target} s" + ("  (< 300 MB)" if cs <= 0.01 else ""))
+    print()
+    print("issue 12 targets (Cobra 600, fig08_environment, paper mode):")
+    verdict = lambda ok: "PASS" if ok else "FAIL"
+    t1, _ = measured[0.01]
+    print(f"  plan at 1 cm: {t1:.3f} s (target <= 0.1 s) {verdict(t1 <= 0.1)}")
+    if 0.005 in measured:
+        t5, m5 = measured[0.005]
+        print(f"  plan at 5 mm: {t5:.3f} s (target <= 1.5 s) {verdict(t5 <= 1.5)}")
+        print(f"  plan at 5 mm: tracemalloc peak {m5:.1f} MB (target < 300 MB) {verdict(m5 < 300)}")
 
     print()
     print(f"{'scene':>22} {'paper':>9} {'safe':>9} {'ratio':>6}  target <= 3x")
