@@ -201,84 +201,91 @@ def backtrack(dist: np.ndarray, cross_ok: np.ndarray, start_elbow, start_cell, g
     if dist[(start_k,) + start_cell] != 0:
         raise ValueError(f"the start state (cell {start_cell}, elbow {start_k + 1}) does not hold 0 in dist")
     K, F, C, H = dist.shape
-    N = F * C * H
-    d = dist.reshape(-1)
-    cross_f = np.broadcast_to(cross_ok[..., None] if cross_ok.ndim == 2 else cross_ok, (F, C, H)).reshape(-1)
-    # edge_f[i][state]: the move MOVES[i] out of that state is allowed
-    edge_f = (np.ones((6, 2 * N), dtype=bool) if edges is None
-              else np.ascontiguousarray(np.moveaxis(edges, 1, 0).reshape(6, -1)))
-    strides = np.array([C * H, H, 1])
-    offs = MOVES @ strides
-    g = int(np.dot(goal_cell, strides))
+    # a padded flat layout (a border of -1 around both matrices): the six neighbours
+    # of any state are plain offsets, with no bounds checks
+    P = (F + 2, C + 2, H + 2)
+    Pn = P[0] * P[1] * P[2]
+    dp = np.full((2,) + P, -1, dtype=np.int32)
+    dp[:, 1:-1, 1:-1, 1:-1] = dist
+    d = dp.reshape(-1)
+    crossp = np.zeros(P, dtype=bool)
+    crossp[1:-1, 1:-1, 1:-1] = cross_ok[..., None] if cross_ok.ndim == 2 else cross_ok
+    cross_f = crossp.reshape(-1)
+    if edges is not None:
+        # edge_f[state, i]: the move MOVES[i] out of that (padded, flat) state is allowed
+        edgep = np.zeros((2,) + P + (6,), dtype=bool)
+        edgep[:, 1:-1, 1:-1, 1:-1] = np.moveaxis(edges, 1, -1)
+        edge_f = edgep.reshape(-1, 6)
+    strides = np.array([P[1] * P[2], P[2], 1])
+    offs = (MOVES @ strides).astype(np.int64)
+    flat = lambda k, cell: k * Pn + int(np.dot(np.asarray(cell) + 1, strides))
     L = int(max(dist[(0,) + tuple(goal_cell)], dist[(1,) + tuple(goal_cell)]))
-    shape = np.array([F, C, H])
+    goals = [flat(k, goal_cell) for k in (0, 1)]
+
+    def other(states):
+        return np.where(states >= Pn, states - Pn, states + Pn)
 
     def partners(states, v):
-        p = np.where(states >= N, states - N, states + N)
-        keep = cross_f[states % N] & (d[p] == v)
-        return p[keep]
+        p = other(states)
+        return p[cross_f[states % Pn] & (d[p] == v)]
 
-    def neighbours(states, v):
-        cell = np.stack(np.unravel_index(states % N, (F, C, H)), axis=-1)
-        out = []
-        for i, (mv, off) in enumerate(zip(MOVES, offs)):
-            n = cell - mv
-            ok = np.all((n >= 0) & (n < shape), axis=1)
-            cand = states[ok] - off
-            out.append(cand[(d[cand] == v) & edge_f[i][cand]])
-        return np.unique(np.concatenate(out))
+    def predecessors(states, v):
+        """(len(states), 6): the state one move back along each MOVES[i], and whether that
+        move is on a shortest path (value v there, the move allowed)."""
+        pn = states[:, None] - offs[None, :]
+        hit = d[pn] == v
+        if edges is not None:
+            hit &= edge_f[pn, np.arange(6)[None, :]]
+        return pn, hit
+
+    def unique(a):
+        a = np.sort(a)
+        return a[np.concatenate(([True], a[1:] != a[:-1]))] if a.size else a
 
     # 1. the states on shortest paths, level by level from the goal
     level = [None] * (L + 1)
-    cur = np.array([k * N + g for k in (0, 1) if d[k * N + g] == L], dtype=np.int64)
-    level[L] = np.unique(np.concatenate([cur, partners(cur, L)]))
+    cur = np.array([st for st in goals if d[st] == L], dtype=np.int64)
+    level[L] = unique(np.concatenate([cur, partners(cur, L)]))
     for v in range(L, 0, -1):
-        prev = neighbours(level[v], v - 1)
-        level[v - 1] = np.unique(np.concatenate([prev, partners(prev, v - 1)]))
+        pn, hit = predecessors(level[v], v - 1)
+        prev = unique(pn[hit])
+        level[v - 1] = unique(np.concatenate([prev, partners(prev, v - 1)]))
     # 2. fewest switches from the start, forward over those states
     INF = np.iinfo(np.int32).max // 4
-    sw_arr = np.full(2 * N, INF, dtype=np.int32)
-    s0 = start_k * N + int(np.dot(start_cell, strides))
+    sw_arr = np.full(2 * Pn, INF, dtype=np.int32)
+    s0 = flat(start_k, start_cell)
     sw_arr[s0] = 0
     for v in range(1, L + 1):
         S = level[v]
-        cell = np.stack(np.unravel_index(S % N, (F, C, H)), axis=-1)
-        best = np.full(S.size, INF, dtype=np.int32)
-        for i, (mv, off) in enumerate(zip(MOVES, offs)):
-            n = cell - mv
-            ok = np.all((n >= 0) & (n < shape), axis=1)
-            idx = np.flatnonzero(ok)
-            pn = S[idx] - off
-            hit = (d[pn] == v - 1) & edge_f[i][pn]
-            best[idx[hit]] = np.minimum(best[idx[hit]], sw_arr[pn[hit]])
+        pn, hit = predecessors(S, v - 1)
+        best = np.where(hit, sw_arr[pn], INF).min(axis=1).astype(np.int32)
         sw_arr[S] = best
-        p = np.where(S >= N, S - N, S + N)
-        can = cross_f[S % N] & (d[p] == v)
+        p = other(S)
+        can = cross_f[S % Pn] & (d[p] == v)
         sw_arr[S[can]] = np.minimum(best[can], sw_arr[p[can]] + 1)
     # 3. the walk back
-    ends = [k * N + g for k in (0, 1) if d[k * N + g] == L]
-    state = min(ends, key=lambda st: (sw_arr[st], st))
+    ends = [st for st in goals if d[st] == L]
+    state = min(ends, key=lambda st: (sw_arr[st], (st // Pn, st % Pn)))
     path = [state]
     while state != s0:
         v = int(d[state])
         here = sw_arr[state]
-        cell = np.array(np.unravel_index(state % N, (F, C, H)))
         nxt = None
-        for i, (mv, off) in enumerate(zip(MOVES, offs)):
-            n = cell - mv
-            if (np.all((n >= 0) & (n < shape)) and d[state - off] == v - 1 and sw_arr[state - off] == here
-                    and edge_f[i][state - off]):
-                nxt = state - off
+        for i, off in enumerate(offs):
+            q = state - int(off)
+            if d[q] == v - 1 and sw_arr[q] == here and (edges is None or edge_f[q, i]):
+                nxt = q
                 break
         if nxt is None:
             # no lower neighbour on the best route in this matrix: change elbow here (Step 7)
-            nxt = state - N if state >= N else state + N
+            nxt = state - Pn if state >= Pn else state + Pn
             assert sw_arr[nxt] == here - 1 and d[nxt] == v
         state = int(nxt)
         path.append(state)
     path = np.array(path[::-1], dtype=np.int64)
-    f, c, h = np.unravel_index(path % N, (F, C, H))
-    return np.stack([f, c, h, path // N + 1], axis=-1).astype(np.int64)
+    k = path // Pn
+    f, c, h = np.unravel_index(path % Pn, P)
+    return np.stack([f - 1, c - 1, h - 1, k + 1], axis=-1).astype(np.int64)
 
 
 # ---------------------------------------------------------------- the public planner

@@ -60,9 +60,10 @@ Collision checks of the moves
   path reports at least ``margin`` on the diagonal segments and at least
   ``margin - tolerance / 2`` on the others (its bound is within
   ``tolerance / 2`` of the true minimum the masks certified).  The lazy
-  checks cost time: with 26-connectivity a safe A* takes seconds (up to about
-  a minute on ``fig15_elbow_change``), a safe Dijkstra up to minutes;
-  ``connectivity=6`` is as fast as the paper mode.
+  checks cost time: with 26-connectivity a safe A* takes 4-25 s on most
+  bundled scenes (about 75 s on ``fig15_elbow_change``, 90 s to find that
+  ``unreachable_goal`` cannot be reached), a safe Dijkstra minutes;
+  ``connectivity=6`` needs no check and is as fast as the paper mode.
 
 Examples
 --------
@@ -502,7 +503,9 @@ def plan_metric(robot: Scara, scene: Scene, *, method: str = "astar", connectivi
     Notes
     -----
     A pure-Python heap search: about a second per 10⁵ expanded states with
-    26-connectivity; fine for the teaching grids (2 cm cells), slow at 5 mm.
+    26-connectivity in the paper's model; fine for the teaching grids (2 cm
+    cells), slow at 5 mm.  In safe mode the diagonal moves' checks dominate
+    (module docstring).
     """
     if not isinstance(method, str) or method not in ("astar", "dijkstra"):
         raise _checks.InputError(f"method must be 'astar' or 'dijkstra', got {_checks.show(method)}")
