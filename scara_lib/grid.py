@@ -51,7 +51,7 @@ __all__ = ["WorkspaceGrid", "Workspace", "discretize", "robot_extent", "DEFAULT_
 #: default limit on the memory a plan may allocate (bytes)
 DEFAULT_MEMORY_LIMIT = 2 * 1024**3
 #: bytes a paper-mode plan needs per cell (two int32 value matrices, distances,
-#: two boolean masks, the quill's prefix sums and their temporaries): an upper
+#: two boolean masks, the fill's padded copies and their temporaries): an upper
 #: estimate of the peak measured with tracemalloc (46-64 B at 1-3 cm cells)
 BYTES_PER_CELL = 72
 #: the same for ``plan(safe=True)`` (swept-motion masks of every move too; measured 116-120 B)
@@ -385,8 +385,8 @@ class Workspace:
         -1 obstacle, -2 the start (in its solution's matrix only), -3 the goal
         (in both), 0 elsewhere.
         """
-        m = np.where(self.obstacles, -1, 0).astype(np.int32)
-        m = np.stack([m, m.copy()])
+        m = np.zeros((2,) + self.obstacles.shape, dtype=np.int32)
+        m[:, self.obstacles] = -1
         m[(slice(None),) + tuple(self.goal_cell)] = -3
         m[(self.start_elbow.index,) + tuple(self.start_cell)] = -2
         return m

@@ -116,6 +116,13 @@ def dual_fill(free: np.ndarray, cross: np.ndarray, start_elbow, start_cell, goal
     """
     start_k = Elbow.coerce(start_elbow, "start_elbow").index
     free, cross, start_cell, goal_cell, edges = _check_fill_args(free, cross, start_cell, goal_cell, edges)
+    dp, reached_at, level = _dual_fill_padded(free, cross, start_k, start_cell, goal_cell, edges)
+    return np.ascontiguousarray(dp[:, 1:-1, 1:-1, 1:-1]), reached_at, level
+
+
+def _dual_fill_padded(free, cross, start_k, start_cell, goal_cell, edges):
+    """:func:`dual_fill` on checked arguments; the distances stay in their padded
+    (2, F + 2, C + 2, H + 2) array (a border of -1), which :func:`_backtrack_padded` reads."""
     K, F, C, H = free.shape
     # pad so that neighbours of any cell are valid flat indices
     P = (F + 2, C + 2, H + 2)
@@ -125,7 +132,7 @@ def dual_fill(free: np.ndarray, cross: np.ndarray, start_elbow, start_cell, goal
     crossp = np.zeros(P, dtype=bool)
     crossp[1:-1, 1:-1, 1:-1] = (cross[..., None] if cross.ndim == 2 else cross) & free[0] & free[1]
     freef = freep.reshape(-1)
-    crossf = np.concatenate([crossp.reshape(-1)] * 2)
+    crossf = crossp.reshape(-1)                   # one matrix: index it with state % Pn
     if edges is not None:
         # (state, move) -> allowed, padded like the states; rows are flat states
         edgep = np.zeros((2,) + P + (6,), dtype=bool)
@@ -150,15 +157,18 @@ def dual_fill(free: np.ndarray, cross: np.ndarray, start_elbow, start_cell, goal
         nb = nb[freef[nb]]
         nb = nb[dist[nb] < 0]
         dist[nb] = level                          # duplicates write the same value
-        nb = np.flatnonzero(dist == level) if nb.size > 0.02 * dist.size else np.unique(nb)
+        if nb.size > 0.02 * dist.size:
+            nb = np.flatnonzero(dist == level)
+        else:                                     # unique, sorted (np.unique's work without its overhead)
+            nb.sort()
+            nb = nb[np.concatenate(([True], nb[1:] != nb[:-1]))] if nb.size else nb
         # crossings: same cell, other matrix, same value
-        cr = nb[crossf[nb]]
+        cr = nb[crossf[nb % Pn]]
         partner = np.where(cr >= Pn, cr - Pn, cr + Pn)
         partner = partner[dist[partner] < 0]
         dist[partner] = level
         frontier = np.concatenate([nb, partner]) if partner.size else nb
-    inner = dist.reshape((2,) + P)[:, 1:-1, 1:-1, 1:-1]
-    return np.ascontiguousarray(inner), reached_at, level
+    return dist.reshape((2,) + P), reached_at, level
 
 
 # ---------------------------------------------------------------- backtracking (Step 7)
@@ -203,10 +213,20 @@ def backtrack(dist: np.ndarray, cross_ok: np.ndarray, start_elbow, start_cell, g
     K, F, C, H = dist.shape
     # a padded flat layout (a border of -1 around both matrices): the six neighbours
     # of any state are plain offsets, with no bounds checks
-    P = (F + 2, C + 2, H + 2)
-    Pn = P[0] * P[1] * P[2]
-    dp = np.full((2,) + P, -1, dtype=np.int32)
+    dp = np.full((2, F + 2, C + 2, H + 2), -1, dtype=np.int32)
     dp[:, 1:-1, 1:-1, 1:-1] = dist
+    return _backtrack_padded(dp, cross_ok, start_k, start_cell, goal_cell, edges)
+
+
+def _backtrack_padded(dp, cross_ok, start_k, start_cell, goal_cell, edges) -> np.ndarray:
+    """:func:`backtrack` on checked arguments and the padded distances of :func:`_dual_fill_padded`.
+
+    The fewest-switches counts are kept only for the states on shortest paths (one
+    sorted array per level), not for the whole grid: memory in proportion to those states."""
+    _, Fp, Cp, Hp = dp.shape
+    F, C, H = Fp - 2, Cp - 2, Hp - 2
+    P = (Fp, Cp, Hp)
+    Pn = P[0] * P[1] * P[2]
     d = dp.reshape(-1)
     crossp = np.zeros(P, dtype=bool)
     crossp[1:-1, 1:-1, 1:-1] = cross_ok[..., None] if cross_ok.ndim == 2 else cross_ok
@@ -219,8 +239,8 @@ def backtrack(dist: np.ndarray, cross_ok: np.ndarray, start_elbow, start_cell, g
     strides = np.array([P[1] * P[2], P[2], 1])
     offs = (MOVES @ strides).astype(np.int64)
     flat = lambda k, cell: k * Pn + int(np.dot(np.asarray(cell) + 1, strides))
-    L = int(max(dist[(0,) + tuple(goal_cell)], dist[(1,) + tuple(goal_cell)]))
     goals = [flat(k, goal_cell) for k in (0, 1)]
+    L = int(max(d[goals[0]], d[goals[1]]))
 
     def other(states):
         return np.where(states >= Pn, states - Pn, states + Pn)
@@ -250,36 +270,47 @@ def backtrack(dist: np.ndarray, cross_ok: np.ndarray, start_elbow, start_cell, g
         pn, hit = predecessors(level[v], v - 1)
         prev = unique(pn[hit])
         level[v - 1] = unique(np.concatenate([prev, partners(prev, v - 1)]))
-    # 2. fewest switches from the start, forward over those states
+    # 2. fewest switches from the start, forward over those states; sw[v][j] belongs to
+    #    level[v][j] (every predecessor on a shortest path is in the level below, and
+    #    every crossing partner in the same level, so a sorted search finds them)
     INF = np.iinfo(np.int32).max // 4
-    sw_arr = np.full(2 * Pn, INF, dtype=np.int32)
     s0 = flat(start_k, start_cell)
-    sw_arr[s0] = 0
+    sw = [None] * (L + 1)
+    sw[0] = np.where(level[0] == s0, 0, INF).astype(np.int32)
     for v in range(1, L + 1):
         S = level[v]
         pn, hit = predecessors(S, v - 1)
-        best = np.where(hit, sw_arr[pn], INF).min(axis=1).astype(np.int32)
-        sw_arr[S] = best
+        below = np.full(pn.shape, INF, dtype=np.int32)
+        below[hit] = sw[v - 1][np.searchsorted(level[v - 1], pn[hit])]
+        best = below.min(axis=1)
         p = other(S)
         can = cross_f[S % Pn] & (d[p] == v)
-        sw_arr[S[can]] = np.minimum(best[can], sw_arr[p[can]] + 1)
+        out = best.copy()
+        out[can] = np.minimum(best[can], best[np.searchsorted(S, p[can])] + 1)
+        sw[v] = out
+
+    def sw_of(state):
+        v = int(d[state])
+        j = int(np.searchsorted(level[v], state))
+        return int(sw[v][j]) if j < level[v].size and level[v][j] == state else INF
+
     # 3. the walk back
     ends = [st for st in goals if d[st] == L]
-    state = min(ends, key=lambda st: (sw_arr[st], (st // Pn, st % Pn)))
+    state = min(ends, key=lambda st: (sw_of(st), (st // Pn, st % Pn)))
     path = [state]
     while state != s0:
         v = int(d[state])
-        here = sw_arr[state]
+        here = sw_of(state)
         nxt = None
         for i, off in enumerate(offs):
             q = state - int(off)
-            if d[q] == v - 1 and sw_arr[q] == here and (edges is None or edge_f[q, i]):
+            if d[q] == v - 1 and (edges is None or edge_f[q, i]) and sw_of(q) == here:
                 nxt = q
                 break
         if nxt is None:
             # no lower neighbour on the best route in this matrix: change elbow here (Step 7)
             nxt = state - Pn if state >= Pn else state + Pn
-            assert sw_arr[nxt] == here - 1 and d[nxt] == v
+            assert sw_of(nxt) == here - 1 and d[nxt] == v
         state = int(nxt)
         path.append(state)
     path = np.array(path[::-1], dtype=np.int64)
@@ -476,7 +507,9 @@ def plan(robot: Scara, scene: Scene, *, goal=None, start=None, crossover_deg: fl
         dist, reached_at = np.full(free.shape, -1, np.int32), None
         dist[state0] = 0
     else:
-        dist, reached_at, _ = dual_fill(free, cross, start_elbow, ws.start_cell, ws.goal_cell, edges=edges)
+        dpad, reached_at, _ = _dual_fill_padded(free, cross, start_elbow.index, tuple(int(v) for v in ws.start_cell),
+                                                tuple(int(v) for v in ws.goal_cell), edges)
+        dist = dpad[:, 1:-1, 1:-1, 1:-1]           # a view: no copy of the largest array
     t3 = time.perf_counter()
     values = ws.matrices()
     mark = dist > 0
@@ -494,7 +527,8 @@ def plan(robot: Scara, scene: Scene, *, goal=None, start=None, crossover_deg: fl
                           clearance=math.nan, motion=None, **common,
                           timings={"discretisation": t1 - t0, "masks": t2 - t1, "fill": t3 - t2,
                                    "backtrack": 0.0, "verify": 0.0})
-    cells = backtrack(dist, cross, start_elbow, ws.start_cell, ws.goal_cell, edges=edges)
+    cells = _backtrack_padded(dpad, cross, start_elbow.index, tuple(int(v) for v in ws.start_cell),
+                              tuple(int(v) for v in ws.goal_cell), edges)
     joints = _joints_of(robot, grid, ik, cells, ws.start_q)
     t4 = time.perf_counter()
     motion = verify_motion(robot, scene.obstacles, joints, tolerance=tolerance)

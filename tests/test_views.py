@@ -88,7 +88,8 @@ def view_problems(nb: dict, name: str = "notebook") -> list[str]:
         beside = _pngs(cell) + (_pngs(cells[i + 1]) if i + 1 < len(cells) and cells[i + 1]["cell_type"] == "code"
                                 else [])
         if not beside:
-            problems.append(f"{name}, cell {i}: a {kind} with no PNG beside it (in that cell or the next)")
+            problems.append(f"{name}, cell {i}: {'an' if kind == 'animation' else 'a'} {kind} with no PNG beside it "
+                            "(in that cell or the next)")
             continue
         if kind == "widget":
             views = [o["data"][WIDGET_VIEW]["model_id"] for o in cell["outputs"] if WIDGET_VIEW in o.get("data", {})]

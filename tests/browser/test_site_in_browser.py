@@ -28,6 +28,7 @@ pytestmark = pytest.mark.browser
 
 SOURCES = sorted(Path(NOTEBOOKS_DIR).glob("*.ipynb"))
 LOAD_TIMEOUT_MS = 90_000
+READY_TIMEOUT_MS = 30_000   # MathJax and the widgets, once the page has loaded
 
 
 # ----------------------------------------------------------------------------- fixtures
@@ -151,16 +152,29 @@ def _solution_only_lines(path: Path) -> set[str]:
 
 
 def _open(page, url: str) -> None:
+    """Load a page and wait for MathJax's typesetting and the widgets' drawing to finish."""
+    from playwright.sync_api import TimeoutError as PlaywrightTimeout
     page.goto(url, wait_until="load")
-    page.wait_for_function("() => window.MathJax && MathJax.isReady && MathJax.Hub")
+    _assert_nothing_left_localhost(page)
+    try:
+        page.wait_for_function("() => window.MathJax && MathJax.isReady && MathJax.Hub",
+                               timeout=READY_TIMEOUT_MS)
+    except PlaywrightTimeout:
+        pytest.fail(f"MathJax did not start within {READY_TIMEOUT_MS / 1000:.0f} s; failed requests: "
+                    f"{page.traffic.failed[:5]}, script errors: {page.traffic.errors[:3]}", pytrace=False)
     # everything queued before this (the page's typesetting) is done when it resolves
     page.evaluate("() => new Promise(done => MathJax.Hub.Queue(() => done(true)))")
     n_views = page.locator('script[type="application/vnd.jupyter.widget-view+json"]').count()
     if n_views:
-        page.wait_for_function(
-            """n => [...document.querySelectorAll('script[type="application/vnd.jupyter.widget-view+json"]')]
-                     .filter(s => s.parentElement.querySelector('.widget-subarea')).length === n""",
-            arg=n_views)
+        try:
+            page.wait_for_function(
+                """n => [...document.querySelectorAll('script[type="application/vnd.jupyter.widget-view+json"]')]
+                         .filter(s => s.parentElement.querySelector('.widget-subarea')).length === n""",
+                arg=n_views, timeout=READY_TIMEOUT_MS)
+        except PlaywrightTimeout:
+            pytest.fail(f"the {n_views} saved widget views were not all drawn within "
+                        f"{READY_TIMEOUT_MS / 1000:.0f} s; failed requests: {page.traffic.failed[:5]}, "
+                        f"script errors: {page.traffic.errors[:3]}", pytrace=False)
 
 
 def _assert_nothing_left_localhost(page) -> None:

@@ -1,0 +1,148 @@
+"""How every planner scales with the cell size (a script, not a test; notebook 07 plots its output).
+
+    python tests/benchmarks/bench_scaling.py [--out data/benchmarks/scaling.json] [--repeat 3]
+                                             [--budget 120] [--sizes 0.03,0.025,...]
+
+The Cobra 600 scene ``fig08_environment`` (with the frame offsets c1, c2
+recomputed for each cell size, as ``bench_planner.py`` does) is planned at
+cell sizes from 3 cm down to 5 mm by each planner of notebook 07:
+
+- the paper's dual grid, ``plan(robot, scene)``, and its safe mode, ``safe=True``;
+- the joint-space grid, ``plan_joint_space`` (paper and safe mode; its default
+  resolution follows the cell size: one joint step moves the end effector by
+  at most a cell), with ``goal_tolerance=0.02`` as in the notebook;
+- A* and Dijkstra over the dual grid (``plan_metric``, paper mode, 26-connected,
+  Euclidean costs) and the safe A* with 6-connectivity.
+
+For each (planner, cell size) it records the wall-clock time of the whole plan
+(the median of ``--repeat`` runs; one run below 1 cm), the peak memory the plan
+allocates (``tracemalloc``, which numpy reports to; a separate run, so that
+tracing does not slow the timed ones), whether the goal was reached and the
+states expanded.  A planner whose run took longer than ``--budget`` seconds is
+not run at the finer sizes (recorded as skipped).  The table is printed and
+written as JSON with the machine and the date, for notebook 07 to plot
+(``data/benchmarks/scaling.json``); re-run this script on your machine to
+refresh it.
+"""
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import datetime as _dt
+import json
+import os
+import platform
+import statistics
+import subprocess
+import sys
+import time
+import tracemalloc
+from pathlib import Path
+
+import numpy as np
+
+from scara_lib import load_robot, load_scene, plan
+from scara_lib.cspace import plan_joint_space
+from scara_lib.search import plan_metric
+
+ROOT = Path(__file__).resolve().parents[2]
+DEFAULT_OUT = ROOT / "data" / "benchmarks" / "scaling.json"
+SIZES = (0.03, 0.025, 0.02, 0.015, 0.01, 0.0075, 0.005)
+SCENE = "fig08_environment"
+GOAL_TOLERANCE = 0.02
+
+#: name -> plan(robot, scene); the names are the labels notebook 07 uses
+PLANNERS = {
+    "paper dual grid": lambda r, s: plan(r, s, memory_limit=None),
+    "safe dual grid": lambda r, s: plan(r, s, safe=True, memory_limit=None),
+    "joint space (paper)": lambda r, s: plan_joint_space(r, s, goal_tolerance=GOAL_TOLERANCE, memory_limit=None),
+    "joint space (safe)": lambda r, s: plan_joint_space(r, s, safe=True, goal_tolerance=GOAL_TOLERANCE,
+                                                       memory_limit=None),
+    "A* (26-conn.)": lambda r, s: plan_metric(r, s, memory_limit=None),
+    "Dijkstra (26-conn.)": lambda r, s: plan_metric(r, s, method="dijkstra", memory_limit=None),
+    "A* safe (6-conn.)": lambda r, s: plan_metric(r, s, safe=True, connectivity=6, memory_limit=None),
+}
+
+
+def _expanded(res) -> int:
+    return int(getattr(res, "n_expanded", res.n_reached))
+
+
+def _machine() -> dict:
+    try:
+        commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, capture_output=True,
+                                text=True, timeout=10).stdout.strip() or None
+    except (OSError, subprocess.SubprocessError):
+        commit = None
+    return {"platform": platform.platform(), "processor": platform.processor() or platform.machine(),
+            "cpu_count": os.cpu_count(), "python": platform.python_version(), "numpy": np.__version__,
+            "commit": commit}
+
+
+def measure(name, robot, scene, repeat):
+    """(median seconds, tracemalloc peak MB, reached, expanded) of one planner on one scene."""
+    fn = PLANNERS[name]
+    times = []
+    for _ in range(repeat):
+        t = time.perf_counter()
+        res = fn(robot, scene)
+        times.append(time.perf_counter() - t)
+    tracemalloc.start()
+    try:
+        fn(robot, scene)
+        peak = tracemalloc.get_traced_memory()[1] / 1e6
+    finally:
+        tracemalloc.stop()
+    return statistics.median(times), peak, bool(res.reached), _expanded(res)
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--out", type=Path, default=DEFAULT_OUT, help="the JSON file to write")
+    ap.add_argument("--repeat", type=int, default=3, help="timed runs per point at 1 cm and coarser")
+    ap.add_argument("--budget", type=float, default=120.0,
+                    help="seconds: a planner slower than this is not run at finer sizes")
+    ap.add_argument("--sizes", default=",".join(f"{s:g}" for s in SIZES), help="cell sizes, metres")
+    ap.add_argument("--planners", default=",".join(PLANNERS), help="comma-separated planner names")
+    args = ap.parse_args(argv)
+    sizes = sorted((float(v) for v in args.sizes.split(",")), reverse=True)
+    names = [n.strip() for n in args.planners.split(",") if n.strip()]
+    unknown = [n for n in names if n not in PLANNERS]
+    if unknown:
+        ap.error(f"unknown planners {unknown}; choose from {list(PLANNERS)}")
+    base = load_scene(SCENE)
+    robot = load_robot(base.robot)
+    plan(robot, base)                                     # build the lambdified functions once
+    started = _dt.datetime.now(_dt.timezone.utc)
+    out = {"what": "time and tracemalloc peak of one full plan against the cell size",
+           "script": "tests/benchmarks/bench_scaling.py", "scene": SCENE, "robot": base.robot,
+           "goal_tolerance_joint_space": GOAL_TOLERANCE, "repeat": args.repeat, "budget_s": args.budget,
+           "date": started.strftime("%Y-%m-%d %H:%M UTC"), "machine": _machine(), "planners": {}}
+    print(f"{SCENE} ({base.robot}); {out['machine']['processor']}, {out['machine']['cpu_count']} cpus, "
+          f"Python {out['machine']['python']}, numpy {out['machine']['numpy']}")
+    print(f"{'planner':>22} {'cell':>7} {'time s':>9} {'peak MB':>9} {'reached':>8} {'expanded':>10}")
+    for name in names:
+        rows = {"cell_size": [], "time_s": [], "peak_mb": [], "reached": [], "n_expanded": [], "skipped": []}
+        too_slow = False
+        for cs in sizes:
+            if too_slow:
+                rows["skipped"].append(cs)
+                print(f"{name:>22} {cs * 1e3:5.1f}mm   skipped (slower than {args.budget:.0f} s at a coarser size)")
+                continue
+            sc = dataclasses.replace(base, cell_size=cs, c1=None, c2=None)
+            t, peak, reached, n_exp = measure(name, robot, sc, args.repeat if cs >= 0.01 else 1)
+            for key, v in zip(("cell_size", "time_s", "peak_mb", "reached", "n_expanded"),
+                              (cs, round(t, 5), round(peak, 2), reached, n_exp)):
+                rows[key].append(v)
+            print(f"{name:>22} {cs * 1e3:5.1f}mm {t:9.3f} {peak:9.1f} {str(reached):>8} {n_exp:10d}", flush=True)
+            too_slow = t > args.budget
+        out["planners"][name] = rows
+    out["finished"] = _dt.datetime.now(_dt.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    args.out.write_text(json.dumps(out, indent=1, ensure_ascii=False) + "\n", encoding="utf-8")
+    print(f"wrote {args.out}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
