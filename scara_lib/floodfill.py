@@ -157,6 +157,7 @@ class FloodFillResult:
 
     def n_reached_after(self, k: int) -> int:
         """Number of cells reached after ``k`` iterations, the start included."""
+        k = _checks.integer(k, "k", nonneg=True)
         lev = self._compact()
         if lev is not None:
             return int(lev.sizes[: max(k, 0) + 1].sum())
@@ -166,8 +167,9 @@ class FloodFillResult:
         """The matrix after ``k`` iterations (a new, writable array).
 
         ``values_after(0)`` is :attr:`initial`; ``k`` beyond the last iteration gives
-        :attr:`values`.
+        :attr:`values`.  ``k`` is a whole number >= 0 (``1.5`` or ``-1`` is an error).
         """
+        k = _checks.integer(k, "k", nonneg=True)
         v = self.initial.copy()
         dest = v == DESTINATION
         lev = self._compact()
@@ -186,6 +188,8 @@ class FloodFillResult:
 
         This is the micromouse view of Fig. 1b, where the start holds 0.
         """
+        if k is not None:
+            k = _checks.integer(k, "k", nonneg=True)
         lev = self._compact()
         if lev is not None:
             d = lev.dist.astype(np.int64, copy=True)

@@ -640,3 +640,16 @@ def test_value_checks_report_hostile_values(value, capsys):
     assert report.status == "failed" and "three numbers" in report.text and len(report.text) < 3000
     report = check_colliding_scene(value, draw=False)
     assert report.status == "failed" and "should be a scara_lib Scene" in report.text
+
+
+def test_fill_result_views_take_whole_iteration_counts():
+    res = sl.flood_fill(sl.load_world("paper_fig13"))
+    for bad in (-1, 1.5, "2", None, True):
+        for view in (res.values_after, res.n_reached_after):
+            with pytest.raises(ValueError, match="k must"):
+                view(bad)
+        if bad is not None:
+            with pytest.raises(ValueError, match="k must"):
+                res.distances(bad)
+    assert np.array_equal(res.values_after(np.int64(2)), res.values_after(2.0))
+    assert np.array_equal(res.values_after(999), res.values)
