@@ -34,6 +34,12 @@ What the reading site changes beyond the release, and why:
   the release cleared them (so the site does not depend on what the release keeps);
 * ``image/gif`` outputs, which nbconvert does not render, are shown as images.
 
+nbconvert rather than Jupyter Book: it is installed already (``jupyter`` brings it), its
+lab template is the look of JupyterLab, and the addresses of MathJax, require.js and the
+widget renderer are three of its options; Jupyter Book would add Sphinx and its
+extensions for a site of seven pages.  The tarballs are fetched with plain HTTPS (no
+``npm`` or Node.js needed), through the proxy in ``https_proxy`` if one is set.
+
 A build never depends on the notebooks' exact contents; it checks that no line of a
 solution reaches a page, and fails (``site: error: ...``, exit code 2) rather than
 publish one.
@@ -134,7 +140,8 @@ class Asset:
 #: MathJax 2 because nbconvert's template configures MathJax 2; html-manager 1.0.14 is the
 #: release that carries @jupyter-widgets/controls 5.0.12, the one ipywidgets 8.1.8's
 #: JupyterLab extension bundles; Font Awesome 4.7 has every icon of the 4.4 that
-#: matplotlib's animation player links.
+#: matplotlib's animation player links.  Fonts: woff2 / woff / ttf only (no browser of
+#: today asks for the eot, svg or otf files the packages also carry).
 ASSETS: tuple[Asset, ...] = (
     Asset("mathjax", "2.7.9",
           "sha512-NOGEDTIM9+MrsqnjPEjVGNx4q0GQxqm61yQwSK+/5S59i26wId5IC5gNu9/bu8+CCVl5p9G2IHcAl/wJa+5+BQ==",
@@ -142,7 +149,7 @@ ASSETS: tuple[Asset, ...] = (
           keep=("LICENSE", "package.json", "MathJax.js", "config/TeX-AMS_CHTML-full.js", "config/Safe.js",
                 "config/local/*", "extensions/*", "jax/input/TeX/*", "jax/output/CommonHTML/*",
                 "jax/output/PreviewHTML/*", "jax/element/*", "localization/en/*",
-                "fonts/HTML-CSS/TeX/woff/*", "fonts/HTML-CSS/TeX/otf/*"),
+                "fonts/HTML-CSS/TeX/woff/*"),
           drop=("extensions/a11y/*",)),
     Asset("requirejs", "2.3.7",
           "sha512-DouTG8T1WanGok6Qjg2SXuCMzszOo0eHeH9hDZ5Y4x8Je+9JB38HdTLT4/VA8OaUhBa0JPVHJ0pyBkM1z+pDsw==",
@@ -151,10 +158,11 @@ ASSETS: tuple[Asset, ...] = (
           "sha512-wglgQQ+VMj+MBKkTttdeoMtOah/H2A1w5GU1OAVXmDQqZYTK6C+oHZjQMxcNezIpiqUjC1YHKOo5XdP3ENvBng==",
           "html-manager",
           keep=("LICENSE", "package.json", "dist/embed-amd.js", "dist/*.woff2", "dist/*.woff",
-                "dist/*.ttf", "dist/*.eot", "dist/*.svg")),
+                "dist/*.ttf")),
     Asset("font-awesome", "4.7.0",
           "sha512-U6kGnykA/6bFmg1M/oT9EkFeIYv7JlX3bozwQJWiiLz6L0w3F5vBVPxHlwyX/vtNq1ckcpRKOB9f2Qal/VtFpg==",
-          "font-awesome", keep=("package.json", "README.md", "css/font-awesome.min.css", "fonts/*")),
+          "font-awesome", keep=("package.json", "README.md", "css/font-awesome.min.css", "fonts/*.woff2",
+                                "fonts/*.woff", "fonts/*.ttf")),
 )
 
 # where the pages find them (relative to the site's root, where every page is)
@@ -251,15 +259,17 @@ def _extract(asset: Asset, data: bytes, dest: Path) -> int:
     return n
 
 
-def fetch_assets(static_dir, *, assets=ASSETS, cache_dir=None, registry=None,
+def fetch_assets(static_dir, *, assets=None, cache_dir=None, registry=None,
                  timeout: float = 60.0, log=None) -> list[str]:
-    """Put every asset into ``static_dir/<asset.dest>``; returns one line per asset.
+    """Put every asset (default :data:`ASSETS`) into ``static_dir/<asset.dest>``; returns one
+    line per asset.
 
     Raises
     ------
     SiteError
         If an asset is neither in the cache nor fetchable, or does not match its hash.
     """
+    assets = ASSETS if assets is None else tuple(assets)
     static = Path(static_dir)
     cache = Path(cache_dir) if cache_dir is not None else default_cache_dir()
     registry = registry or default_registry()
@@ -463,8 +473,9 @@ def _reading_notebook(source_nb: dict, released: dict, name: str) -> dict:
             continue
         if i in solution:
             r["outputs"], r["execution_count"] = [], None
-        elif i in dependent:
-            r["outputs"], r["execution_count"] = [_note_output()], None
+        elif i in dependent:   # the note only where there was something to see
+            r["outputs"] = [_note_output()] if s.get("outputs") or r.get("outputs") else []
+            r["execution_count"] = None
         elif not r.get("outputs") and s.get("outputs") and text == _text(s.get("source")):
             r["outputs"] = copy.deepcopy(s["outputs"])
             r["execution_count"] = s.get("execution_count")
@@ -717,8 +728,8 @@ def _exporter():
     try:
         from nbconvert import HTMLExporter
     except ImportError as exc:
-        raise SiteError(f"nbconvert is needed to build the site ({exc}); install it with "
-                        "`pip install nbconvert` (the project's requirements.txt brings it)") from None
+        raise SiteError(f"the site is built with nbconvert (>= 7.4), which cannot be imported: {exc} "
+                        "(`pip install 'nbconvert>=7.4'`; the project's requirements.txt brings it)") from None
     e = HTMLExporter(template_name="lab")
     e.mathjax_url = MATHJAX_URL
     e.require_js_url = REQUIREJS_URL
@@ -796,7 +807,7 @@ def _check_out_dir(out: Path, source: Path) -> None:
 
 
 def build_site(out_dir, *, source=None, readme=None, cache_dir=None, registry=None,
-               assets=ASSETS, log=None) -> SiteReport:
+               assets=None, log=None) -> SiteReport:
     """Build the reading site of the student release into ``out_dir``.
 
     Parameters
@@ -813,7 +824,7 @@ def build_site(out_dir, *, source=None, readme=None, cache_dir=None, registry=No
     cache_dir, registry : optional
         Where fetched tarballs are kept (:func:`default_cache_dir`) and the npm registry
         (:func:`default_registry`).
-    assets : tuple of Asset
+    assets : tuple of Asset, optional
         What to bundle (default :data:`ASSETS`).
     log : callable, optional
         Called with a line of progress.

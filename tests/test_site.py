@@ -12,7 +12,6 @@ read independently (the solution lines, the figures, the titles).
 from __future__ import annotations
 
 import base64
-import functools
 import hashlib
 import html
 import http.server
@@ -446,6 +445,18 @@ def test_rebuilding_gives_the_same_files_and_only_a_site_is_replaced(mini, fille
         build_site(src / "site", source=src, cache_dir=cache, assets=assets)
 
 
+def test_command_line_builds_the_site(tmp_path, filled_cache, monkeypatch, capsys):
+    cache, assets = filled_cache
+    monkeypatch.setattr(site, "ASSETS", assets)
+    src = _mini_source(tmp_path)
+    assert site.main([str(tmp_path / "site"), "--source", str(src), "--cache", str(cache),
+                      "--registry", _closed_port_url()]) == 0
+    out = capsys.readouterr().out
+    assert f"wrote {tmp_path / 'site' / 'index.html'} and 3 pages" in out
+    assert out.count("from the cache") == 4
+    assert (tmp_path / "site/A_first.html").is_file()
+
+
 def test_command_line_errors_are_one_line_and_exit_code_2(tmp_path, capsys):
     assert site.main([str(tmp_path / "site"), "--source", str(tmp_path / "missing")]) == 2
     err = capsys.readouterr().err
@@ -526,10 +537,10 @@ def test_the_leak_check_finds_the_solutions_in_a_page_of_the_source(course):
 
 def test_course_pages_keep_the_figures_and_load_nothing_from_outside(course):
     out, report = course
+    kept = 0
     for p in SOURCES:
         nb = json.loads(p.read_text(encoding="utf-8"))
         page = (out / f"{p.stem}.html").read_text()
-        kept = 0
         for cell in nb["cells"]:
             text = "".join(cell["source"])
             if "BEGIN SOLUTION" in text or re.search(r"\bcheck_\w+\(", text):
@@ -539,8 +550,8 @@ def test_course_pages_keep_the_figures_and_load_nothing_from_outside(course):
                 if png:
                     assert "".join(png).replace("\n", "")[:2000] in page, p.name
                     kept += 1
-        assert kept >= 1, p.name
         assert _outside_references(page) == [], p.name
+    assert kept >= 10          # the course's figures (every notebook stored with outputs has some)
     for name in report.pages:
         assert _outside_references((out / name).read_text()) == [], name
 

@@ -33,6 +33,8 @@ Checkers per notebook (one module each)
     :func:`check_dual_fill`, :func:`check_fewest_switches`
 06  :mod:`.nb06_real_arm`: :func:`check_inflated_radius`, :func:`check_move_is_safe`,
     :func:`check_colliding_scene`
+07  :mod:`.nb07_beyond`: :func:`check_astar_heuristic`, :func:`check_trapezoid_time`,
+    :func:`check_farthest_safe`
 
 The runner, the report and its formatting are in :mod:`._report`.
 
@@ -55,6 +57,7 @@ from .nb04_workspace import check_cell_collision, check_cell_to_point, check_poi
 from .nb05_planner import (check_crossover_band, check_dual_fill, check_elbow_goal, check_fewest_switches,
                            example_dual_fill_problem, example_switch_problem)
 from .nb06_real_arm import check_colliding_scene, check_inflated_radius, check_move_is_safe
+from .nb07_beyond import check_astar_heuristic, check_farthest_safe, check_trapezoid_time
 
 __all__ = [
     "CheckReport", "set_time_limit", "time_limit",
@@ -64,5 +67,6 @@ __all__ = [
     "check_cell_to_point", "check_point_to_cell", "check_cell_collision",
     "check_crossover_band", "check_elbow_goal", "check_dual_fill", "check_fewest_switches",
     "check_inflated_radius", "check_move_is_safe", "check_colliding_scene",
+    "check_astar_heuristic", "check_trapezoid_time", "check_farthest_safe",
     "example_world", "example_dual_fill_problem", "example_switch_problem",
 ]

@@ -1,0 +1,245 @@
+"""Notebook 07's course material: its three self-checks, its widget's helpers and its scaffolding.
+
+Each check must pass the notebook's own solution (run from the notebook's exercise cells) and fail
+plausible wrong ones, naming the failing case.  The farthest-safe reference is compared with a
+plain loop over ``verify_motion`` (the check itself decides with ``certify_segments``).
+"""
+from __future__ import annotations
+
+import contextlib
+import io
+import json
+import math
+import re
+
+import numpy as np
+import pytest
+
+from scara_lib import load_robot, load_scene, plan, verify_motion
+from scara_lib.exercises import check_astar_heuristic, check_farthest_safe, check_trapezoid_time
+from scara_lib.exercises.nb07_beyond import _SHORTCUT_CASES, astar_heuristic_reference, farthest_safe_reference
+from scara_lib.execute_notebooks import NOTEBOOKS
+from scara_lib.smoothing import shortcut
+from scara_lib.timing import trapezoid_time as library_trapezoid_time
+from scara_lib.widgets.beyond import PLANNERS, as_drawable, beyond_text, plan_numbers, sampled_motion
+
+NB07 = NOTEBOOKS / "07_beyond_the_paper.ipynb"
+
+
+def _cells():
+    return json.loads(NB07.read_text(encoding="utf-8"))["cells"]
+
+
+def _src(cell) -> str:
+    return "".join(cell["source"])
+
+
+@pytest.fixture(scope="module")
+def solutions() -> dict:
+    """What the exercise cells of notebook 07 define (solutions included, checks left out).
+
+    The solution cells print an example that uses the notebook's own ``cobra``, ``ring``, ``best``
+    and ``short``: they are given here from the same calls."""
+    ring = load_scene("cobra600_elbow_ring")
+    cobra = load_robot(ring.robot)
+    best = plan(cobra, ring, safe=True)
+    ns: dict = {"cobra": cobra, "ring": ring, "best": best, "short": shortcut(cobra, ring, best.joints)}
+    for cell in _cells():
+        src = _src(cell)
+        if (cell["cell_type"] == "code" and "exercises" in cell["metadata"].get("tags", [])
+                and not src.lstrip().startswith("check_")):
+            with contextlib.redirect_stdout(io.StringIO()):
+                exec(compile(src, str(NB07), "exec"), ns)
+    return ns
+
+
+def _quiet(fn, *args):
+    with contextlib.redirect_stdout(io.StringIO()) as out:
+        rep = fn(*args, draw=False)
+    return rep, out.getvalue()
+
+
+# ------------------------------------------------------------------ 07-1: the heuristic
+def h_manhattan(cell, goal, relation, dz):
+    """Manhattan distance in metres: overestimates along a diagonal (not admissible)."""
+    df, dc, dh = (abs(a - b) for a, b in zip(cell, goal))
+    return (df + dc) * relation + dh * dz
+
+
+def h_no_dz(cell, goal, relation, dz):
+    """Layers taken as `relation` apart, too."""
+    return relation * math.dist(cell, goal)
+
+
+def h_moves(cell, goal, relation, dz):
+    """The number of 26-connected moves (unit costs), not metres."""
+    return float(max(abs(a - b) for a, b in zip(cell, goal)))
+
+
+def test_heuristic_check_passes_the_notebook_and_fails_wrong_ones(solutions):
+    rep, _ = _quiet(check_astar_heuristic, solutions["astar_heuristic"])
+    assert rep.ok, rep.text
+    for wrong, word in ((h_manhattan, "not admissible"), (h_no_dz, "expected"), (h_moves, "expected")):
+        rep, text = _quiet(check_astar_heuristic, wrong)
+        assert not rep.ok and rep.status == "failed", wrong.__name__
+        assert "First failing case" in text and word in text, text
+
+
+def test_heuristic_reference_is_the_librarys_heuristic():
+    """The same number as plan_metric's A* heap starts with: the distance the search computes."""
+    for cell, goal, rel, dz in (((0, 0, 0), (3, 4, 0), 0.02, 0.021), ((1, 2, 3), (3, 2, 1), 0.025, 0.01)):
+        centres = np.array([np.multiply(cell, (rel, rel, dz)), np.multiply(goal, (rel, rel, dz))])
+        assert astar_heuristic_reference(cell, goal, rel, dz) == pytest.approx(np.linalg.norm(np.diff(centres, axis=0)))
+
+
+# ------------------------------------------------------------------ 07-2: trapezoid time
+def tt_always_cruise(distance, v_max, a_max):
+    return abs(distance) / v_max + v_max / a_max
+
+
+def tt_always_triangle(distance, v_max, a_max):
+    return 2.0 * math.sqrt(abs(distance) / a_max)
+
+
+def tt_signed(distance, v_max, a_max):
+    """Forgets |distance|: a move backwards gets a negative time (or a math domain error)."""
+    if distance >= v_max ** 2 / a_max:
+        return distance / v_max + v_max / a_max
+    return 2.0 * math.sqrt(distance / a_max)
+
+
+def test_trapezoid_check_passes_the_notebook_and_fails_wrong_ones(solutions):
+    rep, _ = _quiet(check_trapezoid_time, solutions["trapezoid_time"])
+    assert rep.ok, rep.text
+    for wrong in (tt_always_cruise, tt_always_triangle, tt_signed):
+        rep, text = _quiet(check_trapezoid_time, wrong)
+        assert not rep.ok and rep.status == "failed", wrong.__name__
+        assert "First failing case" in text
+
+
+def test_trapezoid_solution_agrees_with_the_library_on_random_moves(solutions):
+    rng = np.random.default_rng(7)
+    for d, v, a in zip(rng.uniform(-4, 4, 50), rng.uniform(0.1, 10, 50), rng.uniform(0.5, 50, 50)):
+        assert solutions["trapezoid_time"](d, v, a) == pytest.approx(library_trapezoid_time(d, v, a), rel=1e-12)
+
+
+# ------------------------------------------------------------------ 07-3: farthest safe waypoint
+def fs_forward(robot, scene, joints, i, margin):
+    """Scans forward and stops at the first unsafe waypoint (assumes safety is monotone)."""
+    j = i + 1
+    while j + 1 < len(joints) and verify_motion(robot, scene, [joints[i], joints[j + 1]]).clearance >= margin:
+        j += 1
+    return j
+
+
+def fs_ends_only(robot, scene, joints, i, margin):
+    """Checks the waypoint's own configuration, not the motion to it."""
+    for j in range(len(joints) - 1, i + 1, -1):
+        if verify_motion(robot, scene, [joints[j]]).clearance >= margin:
+            return j
+    return i + 1
+
+
+def fs_last(robot, scene, joints, i, margin):
+    return len(joints) - 1
+
+
+def test_farthest_safe_check_passes_the_notebook_and_fails_wrong_ones(solutions):
+    rep, _ = _quiet(check_farthest_safe, solutions["farthest_safe"])
+    assert rep.ok, rep.text
+    for wrong in (fs_forward, fs_ends_only, fs_last):
+        rep, text = _quiet(check_farthest_safe, wrong)
+        assert not rep.ok and rep.status == "failed", wrong.__name__
+        assert "First failing case" in text
+
+
+def test_farthest_safe_reference_against_a_plain_verify_motion_loop():
+    """The reference (certify_segments) against the literal definition, on every case of the check,
+    and its first step from the start is the first jump of `shortcut`."""
+    paths = {}
+    for name, i, margin, _ in _SHORTCUT_CASES:
+        if name not in paths:
+            scene = load_scene(name)
+            robot = load_robot(scene.robot)
+            paths[name] = (robot, scene, np.asarray(plan(robot, scene, safe=True).joints))
+        robot, scene, q = paths[name]
+        want = next((j for j in range(len(q) - 1, i + 1, -1)
+                     if verify_motion(robot, scene, [q[i], q[j]]).clearance >= margin), i + 1)
+        assert farthest_safe_reference(robot, scene, q, i, margin) == want, (name, i, margin)
+        if i == 0 and margin == 0.0:
+            assert shortcut(robot, scene, q).kept[1] == want
+    # the cases separate the forward scan from the right answer (safety is not monotone there)
+    robot, scene, q = paths["fig08_environment"]
+    assert fs_forward(robot, scene, q, 0, 0.0) != farthest_safe_reference(robot, scene, q, 0, 0.0)
+
+
+# ------------------------------------------------------------------ the widget's helpers
+def test_plan_numbers_and_text_for_every_planner():
+    scene = load_scene("fig08_environment")
+    robot = load_robot(scene.robot)
+    for label, planner in PLANNERS.items():
+        res = planner(robot, scene)
+        n = plan_numbers(res)
+        assert n["reached"] and n["length"] == pytest.approx(res.path_length)
+        assert np.allclose(n["travel"], np.abs(np.diff(res.joints, axis=0)).sum(axis=0))
+        assert n["expanded"] == getattr(res, "n_expanded", res.n_reached) > 0
+        line = beyond_text(label, res)
+        assert line.startswith(f"{label}: path length {res.path_length:.3f} m, ")
+        assert f"clearance {1000 * res.clearance:+.1f} mm" in line
+        d = as_drawable(res)
+        assert d.cells.shape == (len(res.joints), 4) and set(d.cells[:, 3].tolist()) <= {1, 2}
+
+
+def test_sampled_motion_follows_the_timed_path():
+    from scara_lib import time_parameterize
+    ring = load_scene("cobra600_elbow_ring")
+    cobra = load_robot(ring.robot)
+    res = plan(cobra, ring, safe=True)
+    timed = time_parameterize(cobra, res.joints)
+    m = sampled_motion(cobra, timed, res, n=12)
+    assert m.times[0] == 0.0 and m.times[-1] == pytest.approx(timed.cycle_time) and len(m.joints) == 12
+    assert np.allclose(m.joints[0], res.joints[0]) and np.allclose(m.joints[-1], res.joints[-1])
+    assert np.allclose(m.points, cobra.fk(*m.joints.T))
+
+
+# ------------------------------------------------------------------ scaffolding
+def test_notebook_07_scaffolding():
+    cells = _cells()
+    md = [_src(c) for c in cells if c["cell_type"] == "markdown"]
+    first, last = md[0], md[-1]
+    assert first.startswith("# 07 · ")
+    assert re.search(r"\*\*Estimated time:\*\* \d+ minutes", first)
+    assert "## Learning objectives" in first and "## Prerequisites" in first
+    prereq = first.split("## Prerequisites")[1]
+    assert "(05_scara_dual_grid_planner.ipynb)" in prereq and "(06_from_grid_to_real_arm.ipynb)" in prereq
+    assert "## Summary" in last
+    assert last.rstrip().endswith("**Previous:** [06 · From the grid to the real arm](06_from_grid_to_real_arm.ipynb)"
+                                  " · **Next:** none — back to the [README](../README.md)")
+    text = "\n".join(md)
+    assert "../README.md#glossary" in text and "../README.md#departures-from-the-paper" in text
+    assert cells[1]["id"] == "colab-setup"
+
+
+def test_notebook_07_figures_are_followed_by_what_to_notice_and_widgets_are_ignored():
+    cells = _cells()
+    for i, c in enumerate(cells):
+        src = _src(c)
+        if c["cell_type"] == "code" and "plt.show()" in src:
+            assert src.rstrip().endswith("plt.show()"), i
+            nxt = cells[i + 1]
+            assert nxt["cell_type"] == "markdown" and _src(nxt).startswith("What to notice:"), i
+        shows_timing = "print" in src and ("seconds[" in src or "peak_mb[" in src)
+        if c["cell_type"] == "code" and ("widget(" in src or "to_jshtml" in src or shows_timing):
+            assert src.startswith("# NBVAL_IGNORE_OUTPUT"), i
+
+
+def test_notebook_07_exercises_have_markers_labels_and_checks():
+    cells = _cells()
+    heads = [re.match(r"### Exercise (\d) \((easy|medium|hard)\)", _src(c)) for c in cells if c["cell_type"] == "markdown"]
+    assert [m.group(1) for m in heads if m] == ["1", "2", "3"]
+    sols = [c for c in cells if "### BEGIN SOLUTION" in _src(c)]
+    assert len(sols) == 3 and all("### END SOLUTION" in _src(c) for c in sols)
+    checks = [_src(c).strip() for c in cells if _src(c).lstrip().startswith("check_")]
+    assert checks == ["check_astar_heuristic(astar_heuristic).assert_ok()",
+                      "check_trapezoid_time(trapezoid_time).assert_ok()",
+                      "check_farthest_safe(farthest_safe).assert_ok()"]
