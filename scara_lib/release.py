@@ -83,8 +83,9 @@ def _check_marker(line: str, where: str, n: int) -> None:
         exact = {(False, "begin"): BEGIN, (False, "end"): END,
                  (True, "begin"): BEGIN_HIDDEN, (True, "end"): END_HIDDEN}[hidden, m.group(1).lower()]
     if exact is not None:
-        raise ReleaseError(f"{where}, line {n}: {marker!r} looks like a solution marker but is not "
-                           f"exactly {exact!r} (nothing was written: fix the marker, or the solution "
+        what = "hidden-tests" if exact in (BEGIN_HIDDEN, END_HIDDEN) else "solution"
+        raise ReleaseError(f"{where}, line {n}: {marker!r} looks like a {what} marker but is not "
+                           f"exactly {exact!r} (nothing was written: fix the marker, or the {what} "
                            "would be handed to the students)")
 
 

@@ -36,14 +36,9 @@ def _src(cell) -> str:
 
 @pytest.fixture(scope="module")
 def solutions() -> dict:
-    """What the exercise cells of notebook 07 define (solutions included, checks left out).
-
-    The solution cells print an example that uses the notebook's own ``cobra``, ``ring``, ``best``
-    and ``short``: they are given here from the same calls."""
-    ring = load_scene("cobra600_elbow_ring")
-    cobra = load_robot(ring.robot)
-    best = plan(cobra, ring, safe=True)
-    ns: dict = {"cobra": cobra, "ring": ring, "best": best, "short": shortcut(cobra, ring, best.joints)}
+    """What the exercise cells of notebook 07 define (solutions included, checks left out): the
+    exercise cells run on their own, as tests/test_exercises.py runs them."""
+    ns: dict = {}
     for cell in _cells():
         src = _src(cell)
         if (cell["cell_type"] == "code" and "exercises" in cell["metadata"].get("tags", [])
@@ -228,7 +223,8 @@ def test_notebook_07_figures_are_followed_by_what_to_notice_and_widgets_are_igno
             assert src.rstrip().endswith("plt.show()"), i
             nxt = cells[i + 1]
             assert nxt["cell_type"] == "markdown" and _src(nxt).startswith("What to notice:"), i
-        shows_timing = "print" in src and ("seconds[" in src or "peak_mb[" in src)
+        shows_timing = any("print" in line and ("seconds[" in line or "peak_mb" in line or "perf_counter" in line)
+                           for line in src.splitlines())
         if c["cell_type"] == "code" and ("widget(" in src or "to_jshtml" in src or shows_timing):
             assert src.startswith("# NBVAL_IGNORE_OUTPUT"), i
 
@@ -243,3 +239,18 @@ def test_notebook_07_exercises_have_markers_labels_and_checks():
     assert checks == ["check_astar_heuristic(astar_heuristic).assert_ok()",
                       "check_trapezoid_time(trapezoid_time).assert_ok()",
                       "check_farthest_safe(farthest_safe).assert_ok()"]
+
+
+def test_the_widget_draws_every_planner_and_follows_its_dropdowns():
+    """Every planner of the dropdown draws (safe mode's (F, C, H) crossings included) and the
+    printed line is the one of the plan made here."""
+    from scara_lib.widgets import beyond_widget
+    w = beyond_widget(scene="cobra600_elbow_ring")
+    ring = load_scene("cobra600_elbow_ring")
+    robot = load_robot(ring.robot)
+    for label in PLANNERS:
+        w.sliders["planner"].value = label
+        assert w.last_result is not None, (label, w.output.outputs)
+        assert w.last_text == beyond_text(label, PLANNERS[label](robot, ring))
+        kinds = [o.get("output_type") for o in w.output.outputs]
+        assert kinds == ["stream", "display_data"], (label, kinds)

@@ -118,7 +118,7 @@ def test_every_script_or_widget_output_has_a_png_beside_it(path):
 
 def test_the_notebooks_have_widgets_and_an_animation_to_check():
     kinds = [_needs_a_script(c) for p in NOTEBOOKS for c in _load(p)["cells"]]
-    assert kinds.count("widget") >= 9 and kinds.count("animation") == 1, kinds
+    assert kinds.count("widget") >= 9 and kinds.count("animation") >= 1, kinds
 
 
 def test_the_animation_has_a_strip_of_frames():

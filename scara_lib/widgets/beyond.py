@@ -28,6 +28,8 @@ from ..smoothing import joint_travel
 from ._output import guarded, show_in, wire
 from .teach import _SLIDER
 
+_DROPDOWN = {k: v for k, v in _SLIDER.items() if k != "continuous_update"}   # a Dropdown has no such trait
+
 __all__ = ["PLANNERS", "BEYOND_SCENES", "JOINT_GOAL_TOLERANCE", "plan_numbers", "beyond_text", "as_drawable",
            "sampled_motion", "beyond_widget"]
 
@@ -143,8 +145,8 @@ def beyond_widget(*, scenes=BEYOND_SCENES, planners=None, scene="fig15_elbow_cha
     """
     planners = dict(PLANNERS if planners is None else planners)
     sliders = {
-        "scene": W.Dropdown(options=list(scenes), value=scene, description="scene", **_SLIDER),
-        "planner": W.Dropdown(options=list(planners), value=planner, description="planner", **_SLIDER),
+        "scene": W.Dropdown(options=list(scenes), value=scene, description="scene", **_DROPDOWN),
+        "planner": W.Dropdown(options=list(planners), value=planner, description="planner", **_DROPDOWN),
     }
     out = W.Output()
     box = W.VBox(list(sliders.values()) + [out])
@@ -162,7 +164,9 @@ def beyond_widget(*, scenes=BEYOND_SCENES, planners=None, scene="fig15_elbow_cha
             return
         text = beyond_text(name, res)
         fig, ax = plt.subplots(figsize=(6.2, 5.6))
-        draw_path_top(as_drawable(res), ax=ax, obstacles=sc.obstacles, robot=robot)
+        drawn = as_drawable(res)
+        # the band is drawn per stack; draw_path_top cannot draw the (F, C, H) crossings of safe mode
+        draw_path_top(drawn, ax=ax, obstacles=sc.obstacles, robot=robot, show_cross=np.ndim(drawn.cross) == 2)
         ax.set_title(f"{sc.name}: {name}", fontsize=10)
         fig.tight_layout()
         box.last_text, box.last_result = text, res

@@ -2,6 +2,7 @@
 
     python tests/benchmarks/bench_scaling.py [--out data/benchmarks/scaling.json] [--repeat 3]
                                              [--budget 120] [--sizes 0.03,0.025,...]
+                                             [--planners "A* (26-conn.),..."] [--merge] [--no-table]
 
 The Cobra 600 scene ``fig08_environment`` (with the frame offsets c1, c2
 recomputed for each cell size, as ``bench_planner.py`` does) is planned at
@@ -22,7 +23,15 @@ states expanded.  A planner whose run took longer than ``--budget`` seconds is
 not run at the finer sizes (recorded as skipped).  The table is printed and
 written as JSON with the machine and the date, for notebook 07 to plot
 (``data/benchmarks/scaling.json``); re-run this script on your machine to
-refresh it.
+refresh it (about 35 minutes on 2 cores: tracing a pure-Python heap search
+with tracemalloc is slow).  With ``--merge`` only the planners and sizes
+asked for are measured and written into the existing file (the rest is kept).
+
+It also measures the time and peak of every planner on the three scenes of
+notebook 07's comparison table (``fig08_environment``, ``fig15_elbow_change``,
+``cobra600_elbow_ring``) at their own cell size, stored under ``"table"``
+(``--no-table`` skips it): the notebook prints its own times but reads the
+memory from here, since a traced heap search takes a minute.
 """
 from __future__ import annotations
 
@@ -49,6 +58,7 @@ ROOT = Path(__file__).resolve().parents[2]
 DEFAULT_OUT = ROOT / "data" / "benchmarks" / "scaling.json"
 SIZES = (0.03, 0.025, 0.02, 0.015, 0.01, 0.0075, 0.005)
 SCENE = "fig08_environment"
+TABLE_SCENES = ("fig08_environment", "fig15_elbow_change", "cobra600_elbow_ring")
 GOAL_TOLERANCE = 0.02
 
 #: name -> plan(robot, scene); the names are the labels notebook 07 uses
@@ -104,8 +114,10 @@ def main(argv=None) -> int:
                     help="seconds: a planner slower than this is not run at finer sizes")
     ap.add_argument("--sizes", default=",".join(f"{s:g}" for s in SIZES), help="cell sizes, metres")
     ap.add_argument("--planners", default=",".join(PLANNERS), help="comma-separated planner names")
+    ap.add_argument("--merge", action="store_true", help="update the existing --out file instead of replacing it")
+    ap.add_argument("--no-table", action="store_true", help="skip the scenes of notebook 07's table")
     args = ap.parse_args(argv)
-    sizes = sorted((float(v) for v in args.sizes.split(",")), reverse=True)
+    sizes = sorted((float(v) for v in args.sizes.split(",") if v.strip()), reverse=True)
     names = [n.strip() for n in args.planners.split(",") if n.strip()]
     unknown = [n for n in names if n not in PLANNERS]
     if unknown:
@@ -114,6 +126,7 @@ def main(argv=None) -> int:
     robot = load_robot(base.robot)
     plan(robot, base)                                     # build the lambdified functions once
     started = _dt.datetime.now(_dt.timezone.utc)
+    old = json.loads(args.out.read_text(encoding="utf-8")) if args.merge and args.out.exists() else None
     out = {"what": "time and tracemalloc peak of one full plan against the cell size",
            "script": "tests/benchmarks/bench_scaling.py", "scene": SCENE, "robot": base.robot,
            "goal_tolerance_joint_space": GOAL_TOLERANCE, "repeat": args.repeat, "budget_s": args.budget,
@@ -121,8 +134,18 @@ def main(argv=None) -> int:
     print(f"{SCENE} ({base.robot}); {out['machine']['processor']}, {out['machine']['cpu_count']} cpus, "
           f"Python {out['machine']['python']}, numpy {out['machine']['numpy']}")
     print(f"{'planner':>22} {'cell':>7} {'time s':>9} {'peak MB':>9} {'reached':>8} {'expanded':>10}")
+    if old is not None:
+        out["planners"] = old.get("planners", {})
+        out["table"] = old.get("table", {})
+        out["merged"] = old.get("merged", []) + [out["date"]]
+        out["date"] = old.get("date", out["date"])
     for name in names:
         rows = {"cell_size": [], "time_s": [], "peak_mb": [], "reached": [], "n_expanded": [], "skipped": []}
+        if old is not None and name in out["planners"]:
+            prev = out["planners"][name]
+            for k in rows:
+                if k != "skipped":
+                    rows[k] = [v for v, cs in zip(prev[k], prev["cell_size"]) if cs not in sizes]
         too_slow = False
         for cs in sizes:
             if too_slow:
@@ -136,7 +159,20 @@ def main(argv=None) -> int:
                 rows[key].append(v)
             print(f"{name:>22} {cs * 1e3:5.1f}mm {t:9.3f} {peak:9.1f} {str(reached):>8} {n_exp:10d}", flush=True)
             too_slow = t > args.budget
-        out["planners"][name] = rows
+        order = np.argsort(rows["cell_size"])[::-1]
+        out["planners"][name] = {k: ([rows[k][i] for i in order] if k != "skipped" else rows[k]) for k in rows}
+    if not args.no_table:
+        table = out.setdefault("table", {})
+        out["table_date"] = started.strftime("%Y-%m-%d %H:%M UTC")
+        for scene_name in TABLE_SCENES:
+            sc = load_scene(scene_name)
+            rb = load_robot(sc.robot)
+            for name in names:
+                t, peak, reached, n_exp = measure(name, rb, sc, args.repeat)
+                table.setdefault(scene_name, {})[name] = {"cell_size": sc.cell_size, "time_s": round(t, 5),
+                                                          "peak_mb": round(peak, 2), "reached": reached,
+                                                          "n_expanded": n_exp}
+                print(f"{scene_name:>22} {name:>22} {t:9.3f} s {peak:9.1f} MB", flush=True)
     out["finished"] = _dt.datetime.now(_dt.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
     args.out.parent.mkdir(parents=True, exist_ok=True)
     args.out.write_text(json.dumps(out, indent=1, ensure_ascii=False) + "\n", encoding="utf-8")

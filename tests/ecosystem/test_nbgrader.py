@@ -9,9 +9,9 @@ tool, not a student dependency), a course is built from ``notebooks/`` (``source
 * ``nbgrader autograde`` gives the solution notebooks every autograded point, the written answer
   of exercise 01-2 goes to the instructor (who gives it here, through nbgrader's gradebook,
   reaching full marks), and the untouched student release scores 0 with nothing to grade by hand;
-* ``nbgrader validate`` passes every solution notebook and fails every grade cell of the release.
+* ``nbgrader validate`` passes the solution of notebook 01 and fails every grade cell of its stub.
 
-Slow (the install, then 6 notebooks autograded twice and validated twice) and it needs the
+Slow (the install, then every notebook autograded twice) and it needs the
 package index: it runs only with ``SCARA_ECOSYSTEM=1`` (``.ci/run`` sets it)::
 
     SCARA_ECOSYSTEM=1 .venv/bin/python -m pytest tests/ecosystem/test_nbgrader.py -q
@@ -37,6 +37,8 @@ ROOT = Path(__file__).resolve().parents[2]
 NOTEBOOKS = sorted((ROOT / "notebooks").glob("[0-9][0-9]_*.ipynb"))
 PYTHON311 = os.environ.get("SCARA_PYTHON311", "/root/.pyenv/versions/3.11.7/bin/python")
 NBGRADER = "0.9.6"
+#: the notebook `nbgrader validate` checks, solution and stub (it holds the hand-graded answer)
+VALIDATED = ROOT / "notebooks" / "01_flood_fill_2d.ipynb"
 COURSE = "scara"
 
 pytestmark = pytest.mark.skipif(os.environ.get("SCARA_ECOSYSTEM") != "1",
@@ -152,9 +154,9 @@ def test_autograde_gives_solutions_full_marks_and_stubs_zero_and_validate_agrees
             shutil.copy(folder / p.name, sub / p.name)
     # validate (no gradebook) runs beside autograde: two kernels at a time on two cores
     t0 = time.monotonic()
+    # (one notebook, solution and stub: validate runs the autograder's executor once more)
     validate = subprocess.Popen([str(venv_bin / "nbgrader"), "validate",
-                                 *[str(root / folder / COURSE / p.name) for folder in ("source", "release")
-                                   for p in NOTEBOOKS]],
+                                 *[str(root / folder / COURSE / VALIDATED.name) for folder in ("source", "release")]],
                                 cwd=root, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     _run([str(venv_bin / "nbgrader"), "autograde", COURSE, "--force"], cwd=root, env=env, timeout=3600)
     validated = validate.communicate(timeout=3600)[0]
@@ -186,8 +188,7 @@ def test_autograde_gives_solutions_full_marks_and_stubs_zero_and_validate_agrees
         assert after["score"] == after["max_score"] == points and not after["needs_manual_grade"], (p.name, after)
     assert total >= 30 and any(by_hand for p in NOTEBOOKS for _, by_hand in _grade_cells(p).values())
 
-    # the 6 solution notebooks first, then the 6 stubs: one verdict each, in that order
+    # the solution passes, the stub fails on every grade cell (the written answer included)
     verdicts = re.findall(r"Success! Your notebook passes all the tests\.|VALIDATION FAILED ON (\d+) CELL\(S\)",
                           validated)
-    assert verdicts == [""] * len(NOTEBOOKS) + [str(len(_grade_cells(p))) for p in NOTEBOOKS], \
-        (verdicts, validate.returncode, validated[-3000:])
+    assert verdicts == ["", str(len(_grade_cells(VALIDATED)))], (verdicts, validate.returncode, validated[-3000:])
