@@ -38,8 +38,8 @@ def _slug(heading: str) -> str:
 README_ANCHORS = {_slug(m.group(1)) for m in re.finditer(r"^#+\s+(.+)$", README, flags=re.M)}
 
 
-def test_there_are_six_notebooks():
-    assert [p.name[:2] for p in NOTEBOOKS] == ["01", "02", "03", "04", "05", "06"]
+def test_there_are_seven_notebooks():
+    assert [p.name[:2] for p in NOTEBOOKS] == ["01", "02", "03", "04", "05", "06", "07"]
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name[:2])

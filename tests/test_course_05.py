@@ -175,7 +175,7 @@ def _markdown(nb):
 
 @pytest.mark.parametrize("name, next_line", [
     ("05_scara_dual_grid_planner.ipynb", "**Next:** [06 · From the grid to the real arm](06_from_grid_to_real_arm.ipynb)"),
-    ("06_from_grid_to_real_arm.ipynb", "**Next:** none — back to the [README](../README.md)"),
+    ("06_from_grid_to_real_arm.ipynb", "**Next:** [07 · Beyond the paper: joint space, A*, smoothing and timed motion](07_beyond_the_paper.ipynb)"),
 ])
 def test_scaffolding(name, next_line):
     nb = json.loads((NOTEBOOKS / name).read_text())
