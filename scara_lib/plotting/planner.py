@@ -441,7 +441,9 @@ def draw_path_top(result, *, ax=None, palette="colorblind", obstacles=None, robo
                                       alpha=0.25)
     if show_cross and np.any(result.cross):
         y_f, x_c, _ = grid.axes_0()
-        f, c = np.nonzero(result.cross)
+        # paper mode: the band's stacks (F, C); safe mode: the swing cells (F, C, H), seen from above
+        cross = result.cross if result.cross.ndim == 2 else np.any(result.cross, axis=2)
+        f, c = np.nonzero(cross)
         artists.append(ax.scatter(x_c[c], y_f[f], s=12, c=_PAL.CROSSOVER, marker="o", zorder=6,
                                   label="crossover band"))
     for T, P in _segments(result):

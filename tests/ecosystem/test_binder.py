@@ -38,8 +38,9 @@ ROOT = Path(__file__).resolve().parents[2]
 REPO2DOCKER = "2026.4.0"
 PIP = "${KERNEL_PYTHON_PREFIX}/bin/pip"
 #: not copied into the replay's image folder (what a clean clone does not have)
-_IGNORE = shutil.ignore_patterns(".git", ".venv*", "__pycache__", "*.pyc", "*.egg-info",
-                                 "build", "dist", ".ipynb_checkpoints", ".pytest_cache")
+_IGNORE_NAMES = (".git", ".venv*", "__pycache__", "*.pyc", "*.egg-info",
+                 "build", "dist", ".ipynb_checkpoints", ".pytest_cache")
+_IGNORE = shutil.ignore_patterns(*_IGNORE_NAMES)
 
 
 def _missing(reason: str):
@@ -102,9 +103,8 @@ def repo2docker(tmp_path_factory) -> str:
     return str(env_dir / "bin" / "repo2docker")
 
 
-@pytest.fixture(scope="module")
-def plan(repo2docker) -> Plan:
-    proc = subprocess.run([repo2docker, "--no-build", "--no-run", "--debug", "."], cwd=ROOT,
+def plan_of(repo2docker: str, folder: Path) -> Plan:
+    proc = subprocess.run([repo2docker, "--no-build", "--no-run", "--debug", "."], cwd=folder,
                           capture_output=True, text=True, timeout=300, env=_clean_env())
     log = proc.stdout + proc.stderr
     assert proc.returncode == 0, log
@@ -113,6 +113,21 @@ def plan(repo2docker) -> Plan:
     dockerfile = log[log.index("FROM "):]
     lines = re.sub(r"\\\n\s*", " ", dockerfile).splitlines()
     return Plan(log=log, python=m.group(1), lines=[l.strip() for l in lines])
+
+
+@pytest.fixture(scope="module")
+def plan(repo2docker) -> Plan:
+    return plan_of(repo2docker, ROOT)
+
+
+def test_without_binder_folder_repo2docker_would_guess_and_install_twice(repo2docker, tmp_path):
+    """What binder/ is for (and that the checks below can fail): the issue's two failures."""
+    bare = tmp_path / "repo"
+    shutil.copytree(ROOT, bare, ignore=shutil.ignore_patterns("binder", *_IGNORE_NAMES))
+    guessed = plan_of(repo2docker, bare)
+    assert "Python version unspecified" in guessed.log and guessed.python == "3.10"
+    assert [l.split("/bin/pip ", 1)[1] for _, l in guessed.runs(r"/bin/pip install")] == [
+        'install --no-cache-dir -r "requirements.txt"', "install --no-cache-dir ."]
 
 
 def test_repo2docker_uses_the_runtime_python(plan):
