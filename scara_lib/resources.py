@@ -17,7 +17,7 @@ Examples
 --------
 >>> from scara_lib.resources import data_dir
 >>> sorted(p.name for p in data_dir().iterdir() if p.is_dir())
-['robots', 'scenes', 'worlds']
+['benchmarks', 'robots', 'scenes', 'worlds']
 >>> (data_dir() / "robots" / "cobra600.json").is_file()
 True
 """
