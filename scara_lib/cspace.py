@@ -82,9 +82,9 @@ from .collision.cells import EPS2, _seg_dist2, capsule_cells
 from .collision.clearance import MOVING_LINKS, as_box_arrays, min_clearance_over_boxes, moving_link_segments
 from .collision.motion import MotionCheck, max_point_speed, samples_needed, verify_motion
 from .collision.swept import _arm_clearance, _gap_z, _quill_clearance, _rect_distance, quill_span
-from .data import Scene
+from .data import Scene, as_scene
 from .grid import DEFAULT_MEMORY_LIMIT, Workspace, WorkspaceGrid, discretize
-from .kinematics import IKReason, Scara, solution_of
+from .kinematics import IKReason, Scara, as_robot, solution_of
 from .planner import MOVES, _check_robot_matches
 
 __all__ = ["JointGrid", "JointPlanResult", "plan_joint_space", "paper_free_nodes", "node_clearance",
@@ -145,8 +145,7 @@ class JointGrid:
     @classmethod
     def for_robot(cls, robot: Scara, resolution) -> "JointGrid":
         """The grid of ``resolution = (Δθ1, Δθ2, Δd)`` (radians, radians, metres) inside the joint limits."""
-        if not isinstance(robot, Scara):
-            raise _checks.InputError(f"robot must be a Scara (e.g. load_robot('cobra600')), got {_checks.show(robot)}")
+        as_robot(robot)
         res = _checks.vector(resolution, "resolution", 3,
                              what="numbers (θ1 step, θ2 step in radians, d step in metres)")
         names = ("θ1 step (radians)", "θ2 step (radians)", "d step (metres)")
@@ -912,11 +911,8 @@ def plan_joint_space(robot: Scara, scene: Scene, *, resolution=None, safe: bool 
         the workspace grid, an obstacle on the base, a robot other than the
         scene's, or a plan over the memory limit.
     """
-    if not isinstance(robot, Scara):
-        raise _checks.InputError(f"robot must be a Scara (e.g. load_robot('cobra600')), got {_checks.show(robot)}")
-    if not isinstance(scene, Scene):
-        raise _checks.InputError(f"scene must be a Scene (e.g. load_scene('fig08_environment')), "
-                                 f"got {_checks.show(scene)}")
+    as_robot(robot)
+    as_scene(scene)
     safe = _checks.flag(safe, "safe")
     margin = _checks.real(margin, "margin", nonneg=True, unit="metres")
     tolerance = _checks.real(tolerance, "tolerance", positive=True, unit="metres")

@@ -31,7 +31,7 @@ from .kinematics import Capsule, Scara, numeric
 from .resources import data_dir
 
 __all__ = ["DATA_DIR", "Box", "Scene", "load_robot", "load_scene", "data_path", "robot_from_dict",
-           "scene_from_dict", "as_boxes", "read_json"]
+           "scene_from_dict", "as_boxes", "as_scene", "read_json"]
 
 #: the data folder: the checkout's ``data/``, or ``scara_lib/_data`` in a wheel install
 #: (located by :func:`scara_lib.resources.data_dir`)
@@ -134,6 +134,14 @@ class Scene:
     def load_robot(self) -> Scara:
         """The robot this scene names."""
         return load_robot(self.robot)
+
+
+def as_scene(value, name: str = "scene") -> Scene:
+    """``value`` if it is a :class:`Scene`, else an error naming ``name``."""
+    if not isinstance(value, Scene):
+        raise _checks.InputError(f"{name} must be a Scene (e.g. load_scene('fig08_environment')), "
+                                 f"got {_checks.show(value)}")
+    return value
 
 
 def as_boxes(boxes, name: str = "obstacles") -> tuple[Box, ...]:

@@ -42,8 +42,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import _checks
-from .data import Scene, as_boxes
-from .kinematics import Elbow, Scara, numeric
+from .data import Scene, as_boxes, as_scene
+from .kinematics import Elbow, Scara, as_robot, numeric
 
 __all__ = ["WorkspaceGrid", "Workspace", "discretize", "robot_extent", "DEFAULT_MEMORY_LIMIT", "BYTES_PER_CELL",
            "SAFE_BYTES_PER_CELL", "MAX_CELLS"]
@@ -172,8 +172,7 @@ class WorkspaceGrid:
             For a non-positive cell size, offsets that cut off part of the
             links' reach, or a grid over the memory limit.
         """
-        if not isinstance(robot, Scara):
-            raise _checks.InputError(f"robot must be a Scara (e.g. load_robot('cobra600')), got {_checks.show(robot)}")
+        as_robot(robot)
         s = _checks.real(cell_size, "cell_size", positive=True, unit="metres")
         memory_limit = _checks.memory_limit(memory_limit)
         R, z_lo, z_hi = robot_extent(robot)
@@ -404,10 +403,8 @@ def discretize(robot: Scara, scene: Scene, *, goal=None, start=None,
         obstacle overlapping the fixed base column, or a grid over the
         memory limit (raised before the grid is allocated).
     """
-    if not isinstance(robot, Scara):
-        raise _checks.InputError(f"robot must be a Scara (e.g. load_robot('cobra600')), got {_checks.show(robot)}")
-    if not isinstance(scene, Scene):
-        raise _checks.InputError(f"scene must be a Scene (e.g. load_scene('fig08_environment')), got {_checks.show(scene)}")
+    as_robot(robot)
+    as_scene(scene)
     goal = scene.goal if goal is None else _checks.vector(goal, "goal", 3, what="numbers (x, y, z) in metres")
     start = scene.start if start is None else _checks.vector(start, "start", 3,
                                                              what="numbers (θ1, θ2 in radians, d in metres)")

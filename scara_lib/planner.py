@@ -38,11 +38,11 @@ from .collision import ColumnIK, collision_masks, column_ik
 from .collision.cells import DEFAULT_CHUNK, MIN_CHUNK, PAIR_BYTES
 from .collision.motion import MotionCheck, verify_motion
 from .collision.swept import safe_masks
-from .data import Scene
+from .data import Scene, as_scene
 from .grid import BYTES_PER_CELL, DEFAULT_MEMORY_LIMIT, SAFE_BYTES_PER_CELL, Workspace, WorkspaceGrid, discretize
-from .kinematics import Elbow, IKReason, Scara
+from .kinematics import Elbow, IKReason, Scara, as_robot
 
-__all__ = ["crossover_mask", "PlanResult", "plan", "joint_trajectory", "dual_fill", "backtrack", "MOVES"]
+__all__ = ["crossover_mask", "DualGrid", "dual_grid", "PlanResult", "plan", "joint_trajectory", "dual_fill", "backtrack", "MOVES"]
 #: the six face moves (Step 3: one component along one axis)
 MOVES = _checks.frozen_array([[1, 0, 0], [-1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1], [0, 0, -1]])
 
@@ -223,9 +223,7 @@ def _backtrack_padded(dp, cross_ok, start_k, start_cell, goal_cell, edges) -> np
 
     The fewest-switches counts are kept only for the states on shortest paths (one
     sorted array per level), not for the whole grid: memory in proportion to those states."""
-    _, Fp, Cp, Hp = dp.shape
-    F, C, H = Fp - 2, Cp - 2, Hp - 2
-    P = (Fp, Cp, Hp)
+    P = dp.shape[1:]
     Pn = P[0] * P[1] * P[2]
     d = dp.reshape(-1)
     crossp = np.zeros(P, dtype=bool)
@@ -415,6 +413,123 @@ class PlanResult:
         return line
 
 
+# ---------------------------------------------------------------- the dual grid (before Step 1)
+@dataclass(frozen=True)
+class DualGrid:
+    """The dual grid of a scene, as :func:`scara_lib.plan` builds it (all arrays read-only).
+
+    Attributes
+    ----------
+    workspace : Workspace
+    ik : ColumnIK
+    free : ndarray of bool, (2, F, C, H)
+        Where each elbow can be.
+    cross : ndarray of bool, (F, C) or, in safe mode, (F, C, H)
+        Where the elbow may change (the crossover band's columns where both
+        elbows are valid; in safe mode the cells whose swing keeps the margin).
+    edges : ndarray of bool, (2, 6, F, C, H) or None
+        Safe mode: the face moves (``MOVES`` order) that keep the margin, the
+        moves out of the start taken from the start configuration (exactly
+        the graph of ``plan(safe=True)``); None in the paper's model.
+    cell_clearance : ndarray, (2, F, C, H) or None
+        Safe mode: clearance of each cell's configuration (a lower bound).
+    start_clearance : float
+        Safe mode: exact clearance of the start configuration; NaN otherwise.
+    safe, margin, tolerance, crossover_deg
+        How the grid was built.
+    timings : mapping
+        Seconds for "discretisation" and "masks".
+    """
+
+    workspace: Workspace
+    ik: ColumnIK
+    free: np.ndarray
+    cross: np.ndarray
+    edges: np.ndarray | None
+    cell_clearance: np.ndarray | None
+    start_clearance: float
+    safe: bool
+    margin: float
+    tolerance: float
+    crossover_deg: float
+    timings: dict = field(default_factory=dict)
+
+    def __post_init__(self):
+        for name in ("free", "cross", "edges", "cell_clearance"):
+            a = getattr(self, name)
+            if a is not None:
+                a.setflags(write=False)
+        object.__setattr__(self, "timings", MappingProxyType(dict(self.timings)))
+
+    @property
+    def grid(self) -> WorkspaceGrid:
+        return self.workspace.grid
+
+
+def dual_grid(robot: Scara, scene: Scene, *, goal=None, start=None, crossover_deg: float = 10.0,
+              safe: bool = False, margin: float = 0.0, tolerance: float = 5e-4,
+              memory_limit: int | None = DEFAULT_MEMORY_LIMIT, extra_bytes_per_cell: float = 0.0,
+              allow_robot_mismatch: bool = False) -> DualGrid:
+    """Discretise a scene and build the masks of the dual grid, the way :func:`scara_lib.plan` does.
+
+    The same steps as ``plan`` before its fill: :func:`~scara_lib.grid.discretize`,
+    :func:`~scara_lib.collision.column_ik`, :func:`~scara_lib.planner.crossover_mask`,
+    then :func:`~scara_lib.collision.collision_masks` (paper mode) or
+    :func:`~scara_lib.collision.safe_masks` (``safe=True``).  Same arguments
+    and errors as ``plan``; ``extra_bytes_per_cell`` is what the caller needs
+    per cell on top (counted in ``memory_limit``).
+
+    Returns
+    -------
+    DualGrid
+
+    Examples
+    --------
+    >>> from scara_lib import load_robot, load_scene
+    >>> g = dual_grid(load_robot("cobra600"), load_scene("fig08_environment"))
+    >>> g.free.shape, g.cross.shape, g.edges is None
+    ((2, 69, 69, 34), (69, 69), True)
+    """
+    as_robot(robot)
+    as_scene(scene)
+    crossover_deg = _checks.real(crossover_deg, "crossover_deg", lo=0, hi=90, unit="degrees")
+    safe = _checks.flag(safe, "safe")
+    margin = _checks.real(margin, "margin", nonneg=True, unit="metres")
+    tolerance = _checks.real(tolerance, "tolerance", positive=True, unit="metres")
+    memory_limit = _checks.memory_limit(memory_limit)
+    extra = _checks.real(extra_bytes_per_cell, "extra_bytes_per_cell", nonneg=True, unit="bytes")
+    if not _checks.flag(allow_robot_mismatch, "allow_robot_mismatch"):
+        _check_robot_matches(robot, scene)
+    if margin and not safe:
+        raise ValueError("margin is kept only by the safe planner: pass safe=True as well")
+    t0 = time.perf_counter()
+    per_cell = ((SAFE_BYTES_PER_CELL + 32 * len(scene.obstacles)) if safe else BYTES_PER_CELL) + extra
+    ws = discretize(robot, scene, goal=goal, start=start, memory_limit=memory_limit,
+                    bytes_per_cell=per_cell, extra_bytes=MIN_CHUNK * PAIR_BYTES)
+    grid = ws.grid
+    chunk = DEFAULT_CHUNK if memory_limit is None else int(
+        min(DEFAULT_CHUNK, max(MIN_CHUNK, (memory_limit - grid.n_cells * per_cell) // PAIR_BYTES)))
+    t1 = time.perf_counter()
+    ik = column_ik(robot, grid)
+    both = (ik.reason == IKReason.OK).all(axis=0)
+    band = crossover_mask(np.where(np.isnan(ik.theta2[0]), 0.0, ik.theta2[0]), crossover_deg) & both
+    state0 = (ws.start_elbow.index,) + tuple(int(v) for v in ws.start_cell)
+    if safe:
+        masks = safe_masks(robot, grid, scene.obstacles, ik, band, margin=margin, tolerance=tolerance)
+        free, cross, cl = masks.free, masks.swing, masks.cell_clearance
+        start_cl = float(verify_motion(robot, scene.obstacles, [ws.start_q], tolerance=tolerance).clearance)
+        edges = _edges_from_start(robot, scene.obstacles, ik, masks, ws, margin, tolerance)
+    else:
+        free, cross, cl, edges = collision_masks(robot, grid, ws.obstacles, ik=ik, chunk=chunk), band, None, None
+        start_cl = math.nan
+        if not free[state0]:
+            raise ValueError(_start_problem(robot, ws, ik, free))
+    t2 = time.perf_counter()
+    return DualGrid(workspace=ws, ik=ik, free=free, cross=cross, edges=edges, cell_clearance=cl,
+                    start_clearance=start_cl, safe=safe, margin=float(margin), tolerance=float(tolerance),
+                    crossover_deg=float(crossover_deg), timings={"discretisation": t1 - t0, "masks": t2 - t1})
+
+
 def plan(robot: Scara, scene: Scene, *, goal=None, start=None, crossover_deg: float = 10.0,
          safe: bool = False, margin: float = 0.0, tolerance: float = 5e-4,
          memory_limit: int | None = DEFAULT_MEMORY_LIMIT, allow_robot_mismatch: bool = False) -> PlanResult:
@@ -465,44 +580,14 @@ def plan(robot: Scara, scene: Scene, *, goal=None, start=None, crossover_deg: fl
         ``crossover_deg``, ``margin`` or ``tolerance``, or a grid over the
         memory limit.
     """
-    if not isinstance(robot, Scara):
-        raise _checks.InputError(f"robot must be a Scara (e.g. load_robot('cobra600')), got {_checks.show(robot)}")
-    if not isinstance(scene, Scene):
-        raise _checks.InputError(f"scene must be a Scene (e.g. load_scene('fig08_environment')), got {_checks.show(scene)}")
-    crossover_deg = _checks.real(crossover_deg, "crossover_deg", lo=0, hi=90, unit="degrees")
-    safe = _checks.flag(safe, "safe")
-    margin = _checks.real(margin, "margin", nonneg=True, unit="metres")
-    tolerance = _checks.real(tolerance, "tolerance", positive=True, unit="metres")
-    memory_limit = _checks.memory_limit(memory_limit)
-    if not _checks.flag(allow_robot_mismatch, "allow_robot_mismatch"):
-        _check_robot_matches(robot, scene)
-    if margin and not safe:
-        raise ValueError("margin is kept only by the safe planner: pass safe=True as well")
-    t0 = time.perf_counter()
-    per_cell = (SAFE_BYTES_PER_CELL + 32 * len(scene.obstacles)) if safe else BYTES_PER_CELL
-    ws = discretize(robot, scene, goal=goal, start=start, memory_limit=memory_limit,
-                    bytes_per_cell=per_cell, extra_bytes=MIN_CHUNK * PAIR_BYTES)
-    grid = ws.grid
-    # the collision test's pair buffers get what the memory limit leaves (at most the default)
-    chunk = DEFAULT_CHUNK if memory_limit is None else int(
-        min(DEFAULT_CHUNK, max(MIN_CHUNK, (memory_limit - grid.n_cells * per_cell) // PAIR_BYTES)))
-    t1 = time.perf_counter()
-    ik = column_ik(robot, grid)
-    both = (ik.reason == IKReason.OK).all(axis=0)
-    band = crossover_mask(np.where(np.isnan(ik.theta2[0]), 0.0, ik.theta2[0]), crossover_deg) & both
+    dg = dual_grid(robot, scene, goal=goal, start=start, crossover_deg=crossover_deg, safe=safe, margin=margin,
+                   tolerance=tolerance, memory_limit=memory_limit, allow_robot_mismatch=allow_robot_mismatch)
+    t2 = time.perf_counter()
+    ws, grid, ik, free, cross, edges = dg.workspace, dg.grid, dg.ik, dg.free, dg.cross, dg.edges
+    safe, margin, tolerance, crossover_deg, start_cl = dg.safe, dg.margin, dg.tolerance, dg.crossover_deg, \
+        dg.start_clearance
     start_elbow = ws.start_elbow
     state0 = (start_elbow.index,) + tuple(int(v) for v in ws.start_cell)
-    edges = None
-    if safe:
-        masks = safe_masks(robot, grid, scene.obstacles, ik, band, margin=margin, tolerance=tolerance)
-        free, cross = masks.free, masks.swing
-        start_cl = verify_motion(robot, scene.obstacles, [ws.start_q], tolerance=tolerance).clearance
-        edges = _edges_from_start(robot, scene.obstacles, ik, masks, ws, margin, tolerance)
-    else:
-        free, cross = collision_masks(robot, grid, ws.obstacles, ik=ik, chunk=chunk), band
-        if not free[state0]:
-            raise ValueError(_start_problem(robot, ws, ik, free))
-    t2 = time.perf_counter()
     if safe and start_cl < margin:
         dist, reached_at = np.full(free.shape, -1, np.int32), None
         dist[state0] = 0
@@ -525,7 +610,7 @@ def plan(robot: Scara, scene: Scene, *, goal=None, start=None, crossover_deg: fl
         return PlanResult(reached=False, iterations=None, cells=np.zeros((0, 4), np.int64),
                           joints=np.zeros((0, 3)), points=np.zeros((0, 3)), switches=0, reason=reason,
                           clearance=math.nan, motion=None, **common,
-                          timings={"discretisation": t1 - t0, "masks": t2 - t1, "fill": t3 - t2,
+                          timings={**dg.timings, "fill": t3 - t2,
                                    "backtrack": 0.0, "verify": 0.0})
     cells = _backtrack_padded(dpad, cross, start_elbow.index, tuple(int(v) for v in ws.start_cell),
                               tuple(int(v) for v in ws.goal_cell), edges)
@@ -539,7 +624,7 @@ def plan(robot: Scara, scene: Scene, *, goal=None, start=None, crossover_deg: fl
     return PlanResult(reached=True, iterations=int(reached_at), cells=cells, joints=joints,
                       points=robot.fk(*joints.T), switches=switches, reason="",
                       clearance=float(clearance), motion=motion, **common,
-                      timings={"discretisation": t1 - t0, "masks": t2 - t1, "fill": t3 - t2,
+                      timings={**dg.timings, "fill": t3 - t2,
                                "backtrack": t4 - t3, "verify": t5 - t4})
 
 

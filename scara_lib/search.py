@@ -90,15 +90,12 @@ from types import MappingProxyType
 import numpy as np
 
 from . import _checks
-from .collision import ColumnIK, collision_masks, column_ik
-from .collision.cells import DEFAULT_CHUNK, MIN_CHUNK, PAIR_BYTES
 from .collision.motion import MotionCheck, max_point_speed, verify_motion
-from .collision.swept import safe_masks
 from .data import Scene
-from .grid import BYTES_PER_CELL, DEFAULT_MEMORY_LIMIT, SAFE_BYTES_PER_CELL, Workspace, WorkspaceGrid, discretize
-from .kinematics import IKReason, Scara
-from .planner import (MOVES, _check_robot_matches, _edges_from_start, _goal_problem, _joints_of, _safe_problem,
-                      _start_problem, crossover_mask)
+from .grid import DEFAULT_MEMORY_LIMIT, Workspace, WorkspaceGrid
+from .kinematics import Scara
+# the dual grid is built once, in the planner, for plan() and for the searches here
+from .planner import MOVES, DualGrid, _goal_problem, _joints_of, _safe_problem, dual_grid
 
 __all__ = ["DualGrid", "dual_grid", "MetricPlanResult", "plan_metric", "certify_segments", "moves_of",
            "SEARCH_BYTES_PER_CELL", "MOVES_26"]
@@ -136,126 +133,6 @@ def moves_of(connectivity) -> np.ndarray:
     if n not in (6, 26):
         raise ValueError(f"connectivity must be 6 (face moves) or 26 (with the diagonals), got {connectivity!r}")
     return MOVES_26[:n]
-
-
-# ---------------------------------------------------------------- the graph, as plan() builds it
-@dataclass(frozen=True)
-class DualGrid:
-    """The dual grid of a scene, as :func:`scara_lib.plan` builds it (all arrays read-only).
-
-    Attributes
-    ----------
-    workspace : Workspace
-    ik : ColumnIK
-    free : ndarray of bool, (2, F, C, H)
-        Where each elbow can be.
-    cross : ndarray of bool, (F, C) or, in safe mode, (F, C, H)
-        Where the elbow may change (the crossover band's columns where both
-        elbows are valid; in safe mode the cells whose swing keeps the margin).
-    edges : ndarray of bool, (2, 6, F, C, H) or None
-        Safe mode: the face moves (``MOVES`` order) that keep the margin, the
-        moves out of the start taken from the start configuration (exactly
-        the graph of ``plan(safe=True)``); None in the paper's model.
-    cell_clearance : ndarray, (2, F, C, H) or None
-        Safe mode: clearance of each cell's configuration (a lower bound).
-    start_clearance : float
-        Safe mode: exact clearance of the start configuration; NaN otherwise.
-    safe, margin, tolerance, crossover_deg
-        How the grid was built.
-    timings : mapping
-        Seconds for "discretisation" and "masks".
-    """
-
-    workspace: Workspace
-    ik: ColumnIK
-    free: np.ndarray
-    cross: np.ndarray
-    edges: np.ndarray | None
-    cell_clearance: np.ndarray | None
-    start_clearance: float
-    safe: bool
-    margin: float
-    tolerance: float
-    crossover_deg: float
-    timings: dict = field(default_factory=dict)
-
-    def __post_init__(self):
-        for name in ("free", "cross", "edges", "cell_clearance"):
-            a = getattr(self, name)
-            if a is not None:
-                a.setflags(write=False)
-        object.__setattr__(self, "timings", MappingProxyType(dict(self.timings)))
-
-    @property
-    def grid(self) -> WorkspaceGrid:
-        return self.workspace.grid
-
-
-def dual_grid(robot: Scara, scene: Scene, *, goal=None, start=None, crossover_deg: float = 10.0,
-              safe: bool = False, margin: float = 0.0, tolerance: float = 5e-4,
-              memory_limit: int | None = DEFAULT_MEMORY_LIMIT, extra_bytes_per_cell: float = 0.0,
-              allow_robot_mismatch: bool = False) -> DualGrid:
-    """Discretise a scene and build the masks of the dual grid, the way :func:`scara_lib.plan` does.
-
-    The same steps as ``plan`` before its fill: :func:`~scara_lib.grid.discretize`,
-    :func:`~scara_lib.collision.column_ik`, :func:`~scara_lib.planner.crossover_mask`,
-    then :func:`~scara_lib.collision.collision_masks` (paper mode) or
-    :func:`~scara_lib.collision.safe_masks` (``safe=True``).  Same arguments
-    and errors as ``plan``; ``extra_bytes_per_cell`` is what the caller needs
-    per cell on top (counted in ``memory_limit``).
-
-    Returns
-    -------
-    DualGrid
-
-    Examples
-    --------
-    >>> from scara_lib import load_robot, load_scene
-    >>> g = dual_grid(load_robot("cobra600"), load_scene("fig08_environment"))
-    >>> g.free.shape, g.cross.shape, g.edges is None
-    ((2, 69, 69, 34), (69, 69), True)
-    """
-    if not isinstance(robot, Scara):
-        raise _checks.InputError(f"robot must be a Scara (e.g. load_robot('cobra600')), got {_checks.show(robot)}")
-    if not isinstance(scene, Scene):
-        raise _checks.InputError(f"scene must be a Scene (e.g. load_scene('fig08_environment')), "
-                                 f"got {_checks.show(scene)}")
-    crossover_deg = _checks.real(crossover_deg, "crossover_deg", lo=0, hi=90, unit="degrees")
-    safe = _checks.flag(safe, "safe")
-    margin = _checks.real(margin, "margin", nonneg=True, unit="metres")
-    tolerance = _checks.real(tolerance, "tolerance", positive=True, unit="metres")
-    memory_limit = _checks.memory_limit(memory_limit)
-    extra = _checks.real(extra_bytes_per_cell, "extra_bytes_per_cell", nonneg=True, unit="bytes")
-    if not _checks.flag(allow_robot_mismatch, "allow_robot_mismatch"):
-        _check_robot_matches(robot, scene)
-    if margin and not safe:
-        raise ValueError("margin is kept only by the safe planner: pass safe=True as well")
-    t0 = time.perf_counter()
-    per_cell = ((SAFE_BYTES_PER_CELL + 32 * len(scene.obstacles)) if safe else BYTES_PER_CELL) + extra
-    ws = discretize(robot, scene, goal=goal, start=start, memory_limit=memory_limit,
-                    bytes_per_cell=per_cell, extra_bytes=MIN_CHUNK * PAIR_BYTES)
-    grid = ws.grid
-    chunk = DEFAULT_CHUNK if memory_limit is None else int(
-        min(DEFAULT_CHUNK, max(MIN_CHUNK, (memory_limit - grid.n_cells * per_cell) // PAIR_BYTES)))
-    t1 = time.perf_counter()
-    ik = column_ik(robot, grid)
-    both = (ik.reason == IKReason.OK).all(axis=0)
-    band = crossover_mask(np.where(np.isnan(ik.theta2[0]), 0.0, ik.theta2[0]), crossover_deg) & both
-    state0 = (ws.start_elbow.index,) + tuple(int(v) for v in ws.start_cell)
-    if safe:
-        masks = safe_masks(robot, grid, scene.obstacles, ik, band, margin=margin, tolerance=tolerance)
-        free, cross, cl = masks.free, masks.swing, masks.cell_clearance
-        start_cl = float(verify_motion(robot, scene.obstacles, [ws.start_q], tolerance=tolerance).clearance)
-        edges = _edges_from_start(robot, scene.obstacles, ik, masks, ws, margin, tolerance)
-    else:
-        free, cross, cl, edges = collision_masks(robot, grid, ws.obstacles, ik=ik, chunk=chunk), band, None, None
-        start_cl = math.nan
-        if not free[state0]:
-            raise ValueError(_start_problem(robot, ws, ik, free))
-    t2 = time.perf_counter()
-    return DualGrid(workspace=ws, ik=ik, free=free, cross=cross, edges=edges, cell_clearance=cl,
-                    start_clearance=start_cl, safe=safe, margin=float(margin), tolerance=float(tolerance),
-                    crossover_deg=float(crossover_deg), timings={"discretisation": t1 - t0, "masks": t2 - t1})
 
 
 # ---------------------------------------------------------------- certified straight joint motions

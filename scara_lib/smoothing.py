@@ -48,7 +48,6 @@ True
 """
 from __future__ import annotations
 
-import math
 import time
 from dataclasses import dataclass, field
 from types import MappingProxyType
@@ -58,7 +57,7 @@ import numpy as np
 from . import _checks
 from .collision.motion import MotionCheck, samples_needed, verify_motion
 from .data import as_boxes
-from .kinematics import Scara
+from .kinematics import Scara, as_robot
 from .search import certify_segments
 
 __all__ = ["ShortcutResult", "shortcut", "executed_length", "joint_travel"]
@@ -106,14 +105,14 @@ def executed_length(robot: Scara, joints, *, tolerance: float = 5e-4) -> float:
 
     Examples
     --------
+    >>> import math
     >>> from scara_lib import load_robot
     >>> robot = load_robot("cobra600")                       # a = 0.325, c = 0.275
     >>> half_turn = [[-math.pi / 2, 0.0, 0.0], [math.pi / 2, 0.0, 0.0]]   # stretched arm, radius 0.6 m
     >>> round(executed_length(robot, half_turn), 4), round(0.6 * math.pi, 4)
     (1.885, 1.885)
     """
-    if not isinstance(robot, Scara):
-        raise _checks.InputError(f"robot must be a Scara (e.g. load_robot('cobra600')), got {_checks.show(robot)}")
+    as_robot(robot)
     q = _joints(joints)
     tolerance = _checks.real(tolerance, "tolerance", positive=True, unit="metres")
     if len(q) < 2:
@@ -223,8 +222,7 @@ def shortcut(robot: Scara, scene, joints, *, margin: float = 0.0, tolerance: flo
         limits, a bad ``margin``, ``tolerance``, ``window``, ``max_passes``
         or ``block``, or obstacles that are not boxes.
     """
-    if not isinstance(robot, Scara):
-        raise _checks.InputError(f"robot must be a Scara (e.g. load_robot('cobra600')), got {_checks.show(robot)}")
+    as_robot(robot)
     boxes = as_boxes(scene, "scene")
     q = _joints(joints).copy()
     margin = _checks.real(margin, "margin", nonneg=True, unit="metres")
