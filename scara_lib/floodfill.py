@@ -52,18 +52,19 @@ _CODES = (FREE, OBSTACLE, ROBOT, DESTINATION)
 class _Levels:
     """What the fill found, kept compact until someone asks for :attr:`FloodFillResult.frontiers`.
 
-    ``order`` holds the padded flat indices of all reached cells, level after level (each
-    level sorted, i.e. row-major); ``sizes[k]`` is the length of level ``k``; ``dist`` is
-    the step of every cell of the matrix (-1 where the reference never went).
+    ``levels[k]`` holds the padded flat indices reached at step ``k`` (sorted, i.e.
+    row-major); ``sizes[k]`` is its length; ``dist`` is the step of every cell of the
+    matrix (-1 where the reference never went).
     """
 
-    __slots__ = ("order", "sizes", "pshape", "dist")
+    __slots__ = ("levels", "sizes", "pshape", "dist")
 
-    def __init__(self, order, sizes, pshape, dist):
-        self.order, self.sizes, self.pshape, self.dist = order, sizes, pshape, dist
+    def __init__(self, levels, sizes, pshape, dist):
+        self.levels, self.sizes, self.pshape, self.dist = levels, sizes, pshape, dist
 
     def frontiers(self) -> tuple:
-        cells = (np.stack(np.unravel_index(self.order, self.pshape), axis=-1) - 1).astype(np.intp)
+        order = np.concatenate(self.levels)
+        cells = (np.stack(np.unravel_index(order, self.pshape), axis=-1) - 1).astype(np.intp)
         out = tuple(np.split(cells, np.cumsum(self.sizes)[:-1]))
         for a in out:
             a.setflags(write=False)
@@ -329,14 +330,14 @@ def _as_cell(cell, shape, what: str) -> tuple:
 
 
 # ------------------------------------------------------------------------- BFS core
-def _bfs_levels(allowed, start, goal, steps, open_moves=None, max_iterations=None):
+def _bfs_levels(allowed, start, goal, steps, open_moves=None, max_iterations=None, dist=None):
     """Level-by-level BFS on a padded flat grid (the work behind both public fills).
 
     Parameters
     ----------
     allowed : ndarray of bool, shape (P,)
         Cells the reference may occupy; the one-cell border of the padding is False,
-        so ``index + step`` never wraps around a row.
+        so ``index + step`` never wraps around a row.  Not modified.
     start : int
         Flat index of the start.
     goal : ndarray of bool, shape (P,)
@@ -347,6 +348,9 @@ def _bfs_levels(allowed, start, goal, steps, open_moves=None, max_iterations=Non
         ``open_moves[j, i]``: the move ``steps[j]`` out of cell ``i`` is not blocked by a
         wall.  None: only ``allowed`` matters.
     max_iterations : int, optional
+    dist : ndarray of int32, shape (P,), optional
+        Filled with -1 by the caller; the step of every reached cell is written into it
+        level by level (cheaper than one scatter of all cells at the end).
 
     Returns
     -------
@@ -356,20 +360,26 @@ def _bfs_levels(allowed, start, goal, steps, open_moves=None, max_iterations=Non
     stopped : bool
         True when ``max_iterations`` ended the fill.
     """
-    visited = ~allowed  # blocked cells count as visited: never entered
-    visited[start] = True
+    # About 2000 levels of a few hundred cells on a 1000 x 1000 grid: the cost is the
+    # number of numpy calls per level, so each one counts.
+    unvisited = allowed.copy()  # blocked cells count as visited: never entered
+    unvisited[start] = False
+    if dist is not None:
+        dist[start] = 0
     this_level = np.array([start], dtype=np.intp)
     levels = [this_level]
     reached = bool(goal[start])
+    # a few destination cells: look them up one by one instead of goal[level].any()
+    goal_cells = np.flatnonzero(goal & allowed).tolist()
+    few_goals = len(goal_cells) <= 8
+    column = steps[:, None]
     while not reached:
         if max_iterations is not None and len(levels) > max_iterations:
             return levels, False, True
         # Step 3: one move in every direction from every cell of this level at once
-        cand = steps[:, None] + this_level      # row j: move j from every cell
-        if open_moves is not None:
-            cand = cand[open_moves[:, this_level]]
-        cand = cand.ravel()
-        cand = cand.compress(~visited[cand])    # cand[~visited[cand]], a little faster
+        cand = column + this_level              # row j: move j from every cell
+        cand = cand[open_moves[:, this_level]] if open_moves is not None else cand.ravel()
+        cand = cand.compress(unvisited[cand])   # cand[unvisited[cand]], a little faster
         if cand.size == 0:  # Step 2: no cell carries the step value -> unreachable
             break
         # several parents may find the same cell: sort and keep the first of each run
@@ -379,10 +389,15 @@ def _bfs_levels(allowed, start, goal, steps, open_moves=None, max_iterations=Non
         first[0] = True
         np.not_equal(cand[1:], cand[:-1], out=first[1:])
         next_level = cand.compress(first)
-        visited[next_level] = True
+        unvisited[next_level] = False
+        if dist is not None:
+            dist[next_level] = len(levels)
         levels.append(next_level)
         # the whole level is marked before stopping, so values do not depend on scan order
-        reached = bool(goal[next_level].any())
+        if few_goals:
+            reached = not all(unvisited[g] for g in goal_cells)
+        else:
+            reached = bool(goal[next_level].any())
         this_level = next_level
     return levels, reached, False
 
@@ -434,20 +449,15 @@ def _run(initial, allowed, goal, reference, footprint, connectivity, max_iterati
         open_moves = open_moves.reshape(len(steps), -1)
     start = int(np.dot(np.add(reference, 1), strides))
 
-    levels, reached, stopped = _bfs_levels(allowed_p.ravel(), start, goal_p.ravel(), steps,
-                                           open_moves, max_iterations)
-
-    # the step of every cell, from the levels in one scatter; the coordinate arrays of
-    # the levels (frontiers) are built only if asked for
-    sizes = np.array([len(lev) for lev in levels], dtype=np.intp)
-    order = np.concatenate(levels)
     dist_p = np.full(allowed_p.size, -1, dtype=np.int32)
-    dist_p[order] = np.repeat(np.arange(len(levels), dtype=np.int32), sizes)
+    levels, reached, stopped = _bfs_levels(allowed_p.ravel(), start, goal_p.ravel(), steps,
+                                           open_moves, max_iterations, dist_p)
+    sizes = np.array([len(lev) for lev in levels], dtype=np.intp)
     dist = dist_p.reshape(pshape)[inner]
     # where dist > 0 the initial value is 0 or -3: the larger of the two is the step; the
     # -3 cells and the start (dist 0) get their own values back
     values = np.maximum(dist, initial, dtype=initial.dtype)
-    values[initial == DESTINATION] = DESTINATION
+    np.copyto(values, DESTINATION, where=initial == DESTINATION)
     values[reference] = initial[reference]
     if reached:
         flat = np.array(_backtrack(dist_p, levels[-1], goal_p.ravel(), steps, open_moves), dtype=np.intp)
@@ -458,7 +468,7 @@ def _run(initial, allowed, goal, reference, footprint, connectivity, max_iterati
         a.setflags(write=False)
     return FloodFillResult(values=values, reached=reached,
                            iterations=len(levels) - 1 if reached else None, path=path,
-                           frontiers=_Levels(order, sizes, pshape, dist), footprint=footprint,
+                           frontiers=_Levels(levels, sizes, pshape, dist), footprint=footprint,
                            reference=reference, connectivity=connectivity, initial=initial,
                            stopped=stopped)
 
