@@ -83,7 +83,7 @@ from .collision.clearance import MOVING_LINKS, as_box_arrays, min_clearance_over
 from .collision.motion import MotionCheck, max_point_speed, samples_needed, verify_motion
 from .collision.swept import _arm_clearance, _gap_z, _quill_clearance, _rect_distance, quill_span
 from .data import Scene, as_scene
-from .grid import DEFAULT_MEMORY_LIMIT, Workspace, WorkspaceGrid, discretize
+from .grid import DEFAULT_MEMORY_LIMIT, Workspace, WorkspaceGrid, discretize, nearest_index
 from .kinematics import IKReason, Scara, as_robot, solution_of
 from .planner import MOVES, _check_robot_matches
 
@@ -375,8 +375,8 @@ def paper_free_nodes(robot: Scara, jgrid: JointGrid, grid: WorkspaceGrid, obstac
     ee_e = grid.zero_to_e(ee)[:, :2]
     ze = grid.zero_to_e(np.stack([np.zeros(n3), np.zeros(n3), robot.z_of_d(d)], axis=-1))[:, 2]
     size = _grid_size(grid)
-    fc = np.rint(ee_e / size[:2]).astype(np.int64)
-    hh = np.rint(ze / size[2]).astype(np.int64)
+    fc = nearest_index(ee_e / size[:2])
+    hh = nearest_index(ze / size[2])
     F, C, H = grid.shape
     col_in = (fc[:, 0] >= 0) & (fc[:, 0] < F) & (fc[:, 1] >= 0) & (fc[:, 1] < C)
     lay_in = (hh >= 0) & (hh < H)

@@ -45,7 +45,7 @@ from . import _checks
 from .data import Scene, as_boxes, as_scene
 from .kinematics import Elbow, Scara, as_robot, numeric
 
-__all__ = ["WorkspaceGrid", "Workspace", "discretize", "robot_extent", "DEFAULT_MEMORY_LIMIT", "BYTES_PER_CELL",
+__all__ = ["WorkspaceGrid", "Workspace", "discretize", "nearest_index", "robot_extent", "DEFAULT_MEMORY_LIMIT", "BYTES_PER_CELL",
            "SAFE_BYTES_PER_CELL", "MAX_CELLS"]
 
 #: default limit on the memory a plan may allocate (bytes)
@@ -102,6 +102,32 @@ def robot_extent(robot: Scara) -> tuple[float, float, float]:
                     z_hi = max(z_hi, z_ee - p[2] + cap.radius)
                     z_lo = min(z_lo, z_ee - p[2] - cap.radius)
     return float(R), float(z_lo), float(z_hi)
+
+
+def nearest_index(q) -> np.ndarray:
+    """Grid coordinates in cells (eqs. 14, 11-13 before rounding) to the nearest index.
+
+    A point on a cell edge (``q = k + 1/2``, e.g. a start at x0 = -0.05 m on a 2 cm grid)
+    must land in the same cell whatever the last bit of sin and cos: numpy versions
+    differ by an ulp there, and plain rounding would pick either neighbour.  Within
+    1e-9 cell of an edge, ``q`` is put exactly on it, then rounded half to even.
+
+    Parameters
+    ----------
+    q : array_like of float, any shape
+
+    Returns
+    -------
+    ndarray of int64, the shape of ``q``
+
+    Examples
+    --------
+    >>> nearest_index([34.5, 34.5 + 1e-12, 17.5 - 1e-12, 2.4]).tolist()
+    [34, 34, 18, 2]
+    """
+    q = np.asarray(q, dtype=float)
+    half = np.floor(q) + 0.5
+    return np.rint(np.where(np.abs(q - half) < 1e-9, half, q)).astype(np.int64)
 
 
 @dataclass(frozen=True)
@@ -274,7 +300,7 @@ class WorkspaceGrid:
         p0 = np.stack(np.broadcast_arrays(*(_checks.float_array(v, k, finite=True)
                                             for k, v in (("x", x), ("y", y), ("z", z)))), axis=-1)
         pe = self.zero_to_e(p0)
-        idx = np.rint(pe / np.array([self.relation, self.relation, self.dz])).astype(np.int64)
+        idx = nearest_index(pe / np.array([self.relation, self.relation, self.dz]))
         if check:
             inside = self.contains_index(idx[..., 0], idx[..., 1], idx[..., 2])
             if not np.all(inside):

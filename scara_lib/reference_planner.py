@@ -55,7 +55,15 @@ def _cell_of_point(grid, p0):
     """Eqs. 14, 11-13: the frame-0 point in "e", divided by the relation and rounded."""
     T0 = numeric()["T0"](grid.c1, grid.c2, grid.c3)
     x_e, y_e, z_e = (T0 @ np.append(np.asarray(p0, float), 1.0))[:3]
-    return (int(round(x_e / grid.relation)), int(round(y_e / grid.relation)), int(round(z_e / grid.dz)))
+    return (_nearest(x_e / grid.relation), _nearest(y_e / grid.relation), _nearest(z_e / grid.dz))
+
+
+def _nearest(q):
+    """Round to the nearest index; within 1e-9 of a cell edge, on the edge, then half to even."""
+    edge = math.floor(q) + 0.5
+    if abs(q - edge) < 1e-9:
+        q = edge
+    return int(round(q))          # Python's round: half to even, like numpy's rint
 
 
 def _inside(grid, f, c, h):

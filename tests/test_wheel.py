@@ -21,7 +21,7 @@ import sys
 import textwrap
 import venv
 import zipfile
-from importlib.metadata import version
+from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 
 import pytest
@@ -47,7 +47,10 @@ def _data_files(data: Path = DATA) -> list[str]:
 
 def _can_build_offline() -> bool:
     """setuptools builds wheels itself from 70.1 on; before, it needs the ``wheel`` package."""
-    major, minor = (int(x) for x in version("setuptools").split(".")[:2])
+    try:
+        major, minor = (int(x) for x in version("setuptools").split(".")[:2])
+    except PackageNotFoundError:        # no setuptools here: pip must fetch it
+        return False
     return (major, minor) >= (70, 1) or importlib.util.find_spec("wheel") is not None
 
 

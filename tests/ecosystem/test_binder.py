@@ -22,7 +22,6 @@ import os
 import re
 import shutil
 import subprocess
-import sys
 import textwrap
 import venv
 from dataclasses import dataclass
@@ -31,6 +30,7 @@ from pathlib import Path
 import pytest
 from packaging.version import Version
 
+from _interpreters import find_interpreter
 from test_versions import pins_for
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -63,19 +63,6 @@ def runtime_python() -> str:
     m = re.fullmatch(r"python-(3\.\d+)", text)
     assert m, f"binder/runtime.txt: {text!r} is not python-3.X"
     return m.group(1)
-
-
-def find_interpreter(minor: str) -> str | None:
-    """A CPython of version ``minor`` (``3.11``): this one, pyenv's, or ``python3.11`` on PATH."""
-    if f"{sys.version_info.major}.{sys.version_info.minor}" == minor:
-        return sys.executable
-    roots = [os.environ.get("PYENV_ROOT"), str(Path.home() / ".pyenv")]
-    for root in filter(None, roots):
-        found = sorted(Path(root, "versions").glob(f"{minor}.*/bin/python"),
-                       key=lambda p: [int(x) for x in re.findall(r"\d+", p.parent.parent.name)])
-        if found:
-            return str(found[-1])
-    return shutil.which(f"python{minor}")
 
 
 @dataclass

@@ -16,7 +16,7 @@ pyenv's Python 3.12: it runs only with ``SCARA_ECOSYSTEM=1`` (``.ci/run`` sets i
     SCARA_ECOSYSTEM=1 .venv/bin/python -m pytest tests/ecosystem/test_colab.py -q
 
 ``SCARA_COLAB_VENV=/path`` reuses (or creates there) the venv instead of a temporary one;
-``SCARA_PYTHON312`` names the interpreter (default: pyenv's 3.12.1).
+``SCARA_PYTHON312`` names the interpreter (default: the newest 3.12 of pyenv, or ``python3.12`` on PATH).
 """
 from __future__ import annotations
 
@@ -24,18 +24,18 @@ import json
 import os
 import shutil
 import subprocess
-import sys
 import time
 from pathlib import Path
 
 import nbformat
 import pytest
+from _interpreters import find_interpreter
 
 from scara_lib import links
 
 ROOT = Path(__file__).resolve().parents[2]
 NOTEBOOKS = sorted((ROOT / "notebooks").glob("[0-9][0-9]_*.ipynb"))
-PYTHON312 = os.environ.get("SCARA_PYTHON312", "/root/.pyenv/versions/3.12.1/bin/python")
+PYTHON312 = os.environ.get("SCARA_PYTHON312") or find_interpreter("3.12") or ""
 #: Colab's runtime (Python 3.12 runtime, backend-info pip-freeze): the versions its kernel
 #: imports; the notebooks must run on them untouched
 COLAB_PINS = {"numpy": "2.0.2", "ipykernel": "6.17.1", "ipython": "7.34.0", "ipywidgets": "7.7.1",
@@ -84,8 +84,8 @@ def _freeze(python) -> dict:
 @pytest.fixture(scope="module")
 def colab_python(tmp_path_factory):
     """The venv's python, with Colab's pins installed (created once, timed)."""
-    if not Path(PYTHON312).exists():
-        pytest.fail(f"no Python 3.12 at {PYTHON312} (set SCARA_PYTHON312)")
+    if not PYTHON312 or not Path(PYTHON312).exists():
+        pytest.fail("no Python 3.12 here (pyenv install 3.12, or set SCARA_PYTHON312)")
     venv = Path(os.environ.get("SCARA_COLAB_VENV") or tmp_path_factory.mktemp("colab") / "venv")
     python = venv / "bin" / "python"
     t0 = time.monotonic()

@@ -17,7 +17,7 @@ package index: it runs only with ``SCARA_ECOSYSTEM=1`` (``.ci/run`` sets it)::
     SCARA_ECOSYSTEM=1 .venv/bin/python -m pytest tests/ecosystem/test_nbgrader.py -q
 
 ``SCARA_NBGRADER_VENV=/path`` reuses (or creates there) the venv instead of a temporary one;
-``SCARA_PYTHON311`` names the interpreter (default: pyenv's 3.11.7).
+``SCARA_PYTHON311`` names the interpreter (default: the newest 3.11 of pyenv, or ``python3.11`` on PATH).
 """
 from __future__ import annotations
 
@@ -30,12 +30,13 @@ import time
 from pathlib import Path
 
 import pytest
+from _interpreters import find_interpreter
 
 from scara_lib import release as R
 
 ROOT = Path(__file__).resolve().parents[2]
 NOTEBOOKS = sorted((ROOT / "notebooks").glob("[0-9][0-9]_*.ipynb"))
-PYTHON311 = os.environ.get("SCARA_PYTHON311", "/root/.pyenv/versions/3.11.7/bin/python")
+PYTHON311 = os.environ.get("SCARA_PYTHON311") or find_interpreter("3.11") or ""
 NBGRADER = "0.9.6"
 #: the notebook `nbgrader validate` checks, solution and stub (it holds the hand-graded answer)
 VALIDATED = ROOT / "notebooks" / "01_flood_fill_2d.ipynb"
@@ -83,8 +84,8 @@ def _grade_cells(path):
 
 @pytest.fixture(scope="module")
 def venv_bin(tmp_path_factory):
-    if not Path(PYTHON311).exists():
-        pytest.fail(f"no Python 3.11 at {PYTHON311} (set SCARA_PYTHON311)")
+    if not PYTHON311 or not Path(PYTHON311).exists():
+        pytest.fail("no Python 3.11 here (pyenv install 3.11, or set SCARA_PYTHON311)")
     venv = Path(os.environ.get("SCARA_NBGRADER_VENV") or tmp_path_factory.mktemp("nbgrader") / "venv")
     bin_ = venv / "bin"
     t0 = time.monotonic()
