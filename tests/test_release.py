@@ -279,6 +279,7 @@ def _execute(path: Path, out_dir: Path):
     return nbformat.read(dst, as_version=4)
 
 
+@pytest.mark.slow
 def test_student_release_runs_stubs_fail_and_checks_report(released, tmp_path):
     """Every stub cell raises NotImplementedError, no other cell errors, every check prints."""
     out, _, _ = released
