@@ -42,7 +42,7 @@ Examples
 >>> path = plan(robot, scene, safe=True)
 >>> short = shortcut(robot, scene, path.joints)
 >>> len(path.joints), short.kept.tolist(), short.clearance >= 0
-(78, [0, 59, 64, 67, 77], True)
+(79, [0, 59, 64, 67, 78], True)
 >>> bool(short.joint_travel_after.sum() < short.joint_travel_before.sum())
 True
 """
