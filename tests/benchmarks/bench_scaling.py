@@ -23,7 +23,7 @@ states expanded.  A planner whose run took longer than ``--budget`` seconds is
 not run at the finer sizes (recorded as skipped).  The table is printed and
 written as JSON with the machine and the date, for notebook 07 to plot
 (``data/benchmarks/scaling.json``); re-run this script on your machine to
-refresh it (about 35 minutes on 2 cores: tracing a pure-Python heap search
+refresh it (about 9 minutes on a quiet machine, several times longer on a loaded one: tracing a pure-Python heap search
 with tracemalloc is slow).  With ``--merge`` only the planners and sizes
 asked for are measured and written into the existing file (the rest is kept).
 
