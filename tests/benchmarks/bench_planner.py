@@ -60,7 +60,9 @@ def main():
     for cs, target in rows:
         sc = dataclasses.replace(scene, cell_size=cs, c1=None, c2=None)
         runs = []
-        for _ in range(args.repeat if cs >= 0.01 else max(1, min(args.repeat, 3))):
+        # 1 cm and coarser: at least 9 runs, so that a burst of load on a shared machine
+        # (a single run can take twice as long) moves the median less
+        for _ in range(max(args.repeat, 9) if cs >= 0.01 else max(1, min(args.repeat, 3))):
             t = time.perf_counter()
             r = plan(robot, sc)
             runs.append((time.perf_counter() - t, r.timings))
@@ -70,18 +72,20 @@ def main():
         r = plan(robot, sc)
         peak = tracemalloc.get_traced_memory()[1] / 1e6
         tracemalloc.stop()
-        measured[cs] = (total, peak)
+        measured[cs] = (total, peak, min(x[0] for x in runs), max(x[0] for x in runs), len(runs))
         print(f"{cs * 100:4.1f}cm {str(r.grid.shape):>16} {r.iterations:5d} {total:8.3f}s "
               f"{split['discretisation']:7.3f}s {split['masks']:7.3f}s {split['fill']:7.3f}s "
               f"{split['backtrack']:7.3f}s {peak:8.1f}  <= {target} s" + ("  (< 300 MB)" if cs <= 0.01 else ""))
     print()
     print("issue 12 targets (Cobra 600, fig08_environment, paper mode):")
     verdict = lambda ok: "PASS" if ok else "FAIL"
-    t1, _ = measured[0.01]
-    print(f"  plan at 1 cm: {t1:.3f} s (target <= 0.1 s) {verdict(t1 <= 0.1)}")
+    t1, _, lo1, hi1, n1 = measured[0.01]
+    print(f"  plan at 1 cm: {t1:.3f} s, the median of {n1} runs ({lo1:.3f}-{hi1:.3f} s) "
+          f"(target <= 0.1 s) {verdict(t1 <= 0.1)}")
     if 0.005 in measured:
-        t5, m5 = measured[0.005]
-        print(f"  plan at 5 mm: {t5:.3f} s (target <= 1.5 s) {verdict(t5 <= 1.5)}")
+        t5, m5, lo5, hi5, n5 = measured[0.005]
+        print(f"  plan at 5 mm: {t5:.3f} s, the median of {n5} runs ({lo5:.3f}-{hi5:.3f} s) "
+              f"(target <= 1.5 s) {verdict(t5 <= 1.5)}")
         print(f"  plan at 5 mm: tracemalloc peak {m5:.1f} MB (target < 300 MB) {verdict(m5 < 300)}")
 
     print()
