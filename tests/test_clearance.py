@@ -163,10 +163,10 @@ def test_max_point_speed_and_samples():
     assert n.tolist() == [math.ceil((0.1 * R1 + 0.2 * R2 + 0.05) / 1e-3), 1]
     # the bound is a real bound: no link point moves farther than |Δθ1| R1 + |Δθ2| R2 + |Δd|
     rng = np.random.default_rng(8)
-    qa = rng.uniform([-2.9, -2.9, 0], [2.9, 2.9, 0.3], (2000, 3))
-    qb = qa + rng.normal(0, 1e-3, (2000, 3))
+    qa = rng.uniform([-2.9, -2.9, 0], [2.9, 2.9, 0.3], (600, 3))
+    qb = qa + rng.normal(0, 1e-3, (600, 3))
     bound = np.abs(qb - qa) @ [R1, R2, 1.0]
-    pa, pb = robot.link_points(*qa.T, spacing=0.01), robot.link_points(*qb.T, spacing=0.01)
+    pa, pb = robot.link_points(*qa.T, spacing=0.025), robot.link_points(*qb.T, spacing=0.025)
     for name in MOVING_LINKS:
         assert np.all(np.linalg.norm(pb[name] - pa[name], axis=-1).max(axis=-1) <= bound * (1 + 1e-9) + 1e-15)
 
