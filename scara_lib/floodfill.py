@@ -428,8 +428,10 @@ def _backtrack(dist, last, goal, steps, open_moves):
 
 
 def _run(initial, allowed, goal, reference, footprint, connectivity, max_iterations,
-         walls_open=None):
-    """Pad, call the BFS core, and wrap the flat indices into a :class:`FloodFillResult`."""
+         walls_open=None, dest=None):
+    """Pad, call the BFS core, and wrap the flat indices into a :class:`FloodFillResult`.
+
+    ``dest`` is the mask of the -3 cells of ``initial``, when the caller has it already."""
     shape = initial.shape
     ndim = initial.ndim
     pshape = tuple(n + 2 for n in shape)
@@ -457,7 +459,7 @@ def _run(initial, allowed, goal, reference, footprint, connectivity, max_iterati
     # where dist > 0 the initial value is 0 or -3: the larger of the two is the step; the
     # -3 cells and the start (dist 0) get their own values back
     values = np.maximum(dist, initial, dtype=initial.dtype)
-    np.copyto(values, DESTINATION, where=initial == DESTINATION)
+    np.copyto(values, DESTINATION, where=initial == DESTINATION if dest is None else dest)
     values[reference] = initial[reference]
     if reached:
         flat = np.array(_backtrack(dist_p, levels[-1], goal_p.ravel(), steps, open_moves), dtype=np.intp)
@@ -551,10 +553,13 @@ def flood_fill(world, *, reference=None, connectivity=1, max_iterations=None) ->
     initial = arr.astype(np.int64, copy=True)
     initial[tuple(robot.T)] = FREE
     initial[ref] = ROBOT
-    allowed = ~_shifted_any(arr == OBSTACLE, footprint, True)     # markable_mask(arr, footprint)
-    touching = _shifted_any(dest, footprint, False)
+    if len(footprint) == 1:     # a point robot: one pass each instead of a dilation
+        allowed, touching = arr != OBSTACLE, dest
+    else:
+        allowed = ~_shifted_any(arr == OBSTACLE, footprint, True)     # markable_mask(arr, footprint)
+        touching = _shifted_any(dest, footprint, False)
     return _run(initial, allowed, allowed & touching, ref, footprint, connectivity,
-                max_iterations)
+                max_iterations, dest=dest)
 
 
 @dataclass(frozen=True)
