@@ -16,6 +16,7 @@ from __future__ import annotations
 import math
 import numbers
 from collections.abc import Iterator, Mapping
+from types import MappingProxyType
 
 import numpy as np
 
@@ -262,6 +263,21 @@ class FrozenMap(Mapping):
 
     def __reduce__(self):
         return (type(self), (self._items,))
+
+
+def freeze_result(result, arrays) -> None:
+    """Make a frozen result's arrays read-only and its ``timings`` a read-only mapping.
+
+    Called from ``__post_init__`` of every result dataclass (plan, joint-space plan,
+    metric search, smoothing, timing): a plot or a student cannot change what a
+    planner found.  ``arrays`` names the fields; a field that is None is skipped.
+    """
+    for name in arrays:
+        a = getattr(result, name)
+        if a is not None:
+            a.setflags(write=False)
+    if hasattr(result, "timings"):
+        object.__setattr__(result, "timings", MappingProxyType(dict(result.timings)))
 
 
 def frozen_array(a) -> np.ndarray:

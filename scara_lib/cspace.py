@@ -73,7 +73,6 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, field
-from types import MappingProxyType
 
 import numpy as np
 
@@ -814,9 +813,7 @@ class JointPlanResult:
     timings: dict = field(default_factory=dict)
 
     def __post_init__(self):
-        for name in ("nodes", "joints", "points", "dist", "free", "goal_mask"):
-            getattr(self, name).setflags(write=False)
-        object.__setattr__(self, "timings", MappingProxyType(dict(self.timings)))
+        _checks.freeze_result(self, ("nodes", "joints", "points", "dist", "free", "goal_mask"))
 
     @property
     def shape(self) -> tuple[int, int, int]:

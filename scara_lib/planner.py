@@ -29,7 +29,6 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, field
-from types import MappingProxyType
 
 import numpy as np
 
@@ -391,9 +390,7 @@ class PlanResult:
     def __post_init__(self):
         # results are read-only, like FloodFillResult's: a plot or a student
         # cannot change what the planner found
-        for name in ("cells", "joints", "points", "values", "free", "cross"):
-            getattr(self, name).setflags(write=False)
-        object.__setattr__(self, "timings", MappingProxyType(dict(self.timings)))
+        _checks.freeze_result(self, ("cells", "joints", "points", "values", "free", "cross"))
 
     @property
     def path_length(self) -> float:
@@ -455,11 +452,7 @@ class DualGrid:
     timings: dict = field(default_factory=dict)
 
     def __post_init__(self):
-        for name in ("free", "cross", "edges", "cell_clearance"):
-            a = getattr(self, name)
-            if a is not None:
-                a.setflags(write=False)
-        object.__setattr__(self, "timings", MappingProxyType(dict(self.timings)))
+        _checks.freeze_result(self, ("free", "cross", "edges", "cell_clearance"))
 
     @property
     def grid(self) -> WorkspaceGrid:

@@ -85,7 +85,6 @@ import math
 import time
 from array import array
 from dataclasses import dataclass, field
-from types import MappingProxyType
 
 import numpy as np
 
@@ -310,11 +309,7 @@ class MetricPlanResult:
     timings: dict = field(default_factory=dict)
 
     def __post_init__(self):
-        for name in ("cells", "joints", "points", "expanded", "free", "cross"):
-            a = getattr(self, name)
-            if a.flags.writeable:
-                a.setflags(write=False)
-        object.__setattr__(self, "timings", MappingProxyType(dict(self.timings)))
+        _checks.freeze_result(self, ("cells", "joints", "points", "expanded", "free", "cross"))
 
     @property
     def path_length(self) -> float:

@@ -50,7 +50,6 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field
-from types import MappingProxyType
 
 import numpy as np
 
@@ -170,9 +169,7 @@ class ShortcutResult:
     timings: dict = field(default_factory=dict)
 
     def __post_init__(self):
-        for name in ("joints", "kept", "joint_travel_before", "joint_travel_after"):
-            getattr(self, name).setflags(write=False)
-        object.__setattr__(self, "timings", MappingProxyType(dict(self.timings)))
+        _checks.freeze_result(self, ("joints", "kept", "joint_travel_before", "joint_travel_after"))
 
     @property
     def removed(self) -> int:

@@ -146,8 +146,7 @@ class TimedPath:
     acceleration_limits: tuple
 
     def __post_init__(self):
-        for name in ("joints", "times", "durations", "ramp"):
-            getattr(self, name).setflags(write=False)
+        _checks.freeze_result(self, ("joints", "times", "durations", "ramp"))
 
     @property
     def cycle_time(self) -> float:

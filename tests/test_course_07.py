@@ -17,7 +17,8 @@ import pytest
 
 from scara_lib import load_robot, load_scene, plan, verify_motion
 from scara_lib.exercises import check_astar_heuristic, check_farthest_safe, check_trapezoid_time
-from scara_lib.exercises.nb07_beyond import _SHORTCUT_CASES, astar_heuristic_reference, farthest_safe_reference
+from scara_lib.exercises.nb07_beyond import (_SHORTCUT_CASES, astar_heuristic_reference, case_path,
+                                              farthest_safe_reference)
 from scara_lib.execute_notebooks import NOTEBOOKS
 from scara_lib.smoothing import shortcut
 from scara_lib.timing import trapezoid_time as library_trapezoid_time
@@ -54,6 +55,18 @@ def _quiet(fn, *args):
     return rep, out.getvalue()
 
 
+def _assert_separates(check, right, wrongs):
+    """``check`` passes the notebook's solution and fails each wrong answer with a first
+    failing case (and, for a pair ``(fn, word)``, a report that says ``word``)."""
+    rep, _ = _quiet(check, right)
+    assert rep.ok, rep.text
+    for wrong in wrongs:
+        wrong, word = wrong if isinstance(wrong, tuple) else (wrong, "")
+        rep, text = _quiet(check, wrong)
+        assert not rep.ok and rep.status == "failed", wrong.__name__
+        assert "First failing case" in text and word in text, text
+
+
 # ------------------------------------------------------------------ 07-1: the heuristic
 def h_manhattan(cell, goal, relation, dz):
     """Manhattan distance in metres: overestimates along a diagonal (not admissible)."""
@@ -72,12 +85,8 @@ def h_moves(cell, goal, relation, dz):
 
 
 def test_heuristic_check_passes_the_notebook_and_fails_wrong_ones(solutions):
-    rep, _ = _quiet(check_astar_heuristic, solutions["astar_heuristic"])
-    assert rep.ok, rep.text
-    for wrong, word in ((h_manhattan, "not admissible"), (h_no_dz, "expected"), (h_moves, "expected")):
-        rep, text = _quiet(check_astar_heuristic, wrong)
-        assert not rep.ok and rep.status == "failed", wrong.__name__
-        assert "First failing case" in text and word in text, text
+    _assert_separates(check_astar_heuristic, solutions["astar_heuristic"],
+                      ((h_manhattan, "not admissible"), (h_no_dz, "expected"), (h_moves, "expected")))
 
 
 def test_heuristic_reference_is_the_librarys_heuristic():
@@ -104,12 +113,8 @@ def tt_signed(distance, v_max, a_max):
 
 
 def test_trapezoid_check_passes_the_notebook_and_fails_wrong_ones(solutions):
-    rep, _ = _quiet(check_trapezoid_time, solutions["trapezoid_time"])
-    assert rep.ok, rep.text
-    for wrong in (tt_always_cruise, tt_always_triangle, tt_signed):
-        rep, text = _quiet(check_trapezoid_time, wrong)
-        assert not rep.ok and rep.status == "failed", wrong.__name__
-        assert "First failing case" in text
+    _assert_separates(check_trapezoid_time, solutions["trapezoid_time"],
+                      (tt_always_cruise, tt_always_triangle, tt_signed))
 
 
 def test_trapezoid_solution_agrees_with_the_library_on_random_moves(solutions):
@@ -140,31 +145,21 @@ def fs_last(robot, scene, joints, i, margin):
 
 
 def test_farthest_safe_check_passes_the_notebook_and_fails_wrong_ones(solutions):
-    rep, _ = _quiet(check_farthest_safe, solutions["farthest_safe"])
-    assert rep.ok, rep.text
-    for wrong in (fs_forward, fs_ends_only, fs_last):
-        rep, text = _quiet(check_farthest_safe, wrong)
-        assert not rep.ok and rep.status == "failed", wrong.__name__
-        assert "First failing case" in text
+    _assert_separates(check_farthest_safe, solutions["farthest_safe"], (fs_forward, fs_ends_only, fs_last))
 
 
 def test_farthest_safe_reference_against_a_plain_verify_motion_loop():
     """The reference (certify_segments) against the literal definition, on every case of the check,
     and its first step from the start is the first jump of `shortcut`."""
-    paths = {}
     for name, i, margin, _ in _SHORTCUT_CASES:
-        if name not in paths:
-            scene = load_scene(name)
-            robot = load_robot(scene.robot)
-            paths[name] = (robot, scene, np.asarray(plan(robot, scene, safe=True).joints))
-        robot, scene, q = paths[name]
+        robot, scene, q = case_path(name)
         want = next((j for j in range(len(q) - 1, i + 1, -1)
                      if verify_motion(robot, scene, [q[i], q[j]]).clearance >= margin), i + 1)
         assert farthest_safe_reference(robot, scene, q, i, margin) == want, (name, i, margin)
         if i == 0 and margin == 0.0:
             assert shortcut(robot, scene, q).kept[1] == want
     # the cases separate the forward scan from the right answer (safety is not monotone there)
-    robot, scene, q = paths["fig08_environment"]
+    robot, scene, q = case_path("fig08_environment")
     assert fs_forward(robot, scene, q, 0, 0.0) != farthest_safe_reference(robot, scene, q, 0, 0.0)
 
 

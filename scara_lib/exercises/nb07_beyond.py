@@ -10,6 +10,7 @@ straight motion).
 """
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -160,6 +161,17 @@ _SHORTCUT_CASES = (
 )
 
 
+@functools.lru_cache(maxsize=None)
+def case_path(name: str):
+    """``(robot, scene, joints)``: the safe plan of a bundled scene whose waypoints the
+    cases of :func:`check_farthest_safe` refer to (planned once; ``joints`` read-only)."""
+    scene = load_scene(name)
+    robot = load_robot(scene.robot)
+    joints = np.array(plan(robot, scene, safe=True).joints)
+    joints.setflags(write=False)
+    return robot, scene, joints
+
+
 def check_farthest_safe(student_fn, *, draw: bool = True) -> CheckReport:
     """Exercise 07-3: ``farthest_safe(robot, scene, joints, i, margin)`` returns an index ``j``.
 
@@ -172,14 +184,9 @@ def check_farthest_safe(student_fn, *, draw: bool = True) -> CheckReport:
     may clear an obstacle that the motion to ``j - 1`` hits), so a scan that stops
     at the first unsafe ``j`` can return too little.
     """
-    paths = {}
     cases = []
     for name, i, margin, label in _SHORTCUT_CASES:
-        if name not in paths:
-            scene = load_scene(name)
-            robot = load_robot(scene.robot)
-            paths[name] = (robot, scene, np.asarray(plan(robot, scene, safe=True).joints))
-        robot, scene, q = paths[name]
+        robot, scene, q = case_path(name)
         exp = farthest_safe_reference(robot, scene, q, i, margin)
 
         def verify(ans, exp=exp, i=i, n=len(q)):

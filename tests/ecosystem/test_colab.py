@@ -10,7 +10,7 @@ installs with ``pip install --no-deps -e`` and puts the clone on ``sys.path``; e
 must then run without an error.  Before each notebook scara_lib is uninstalled again (a fresh
 runtime), and at the end ``pip freeze`` must show Colab's packages exactly as they were.
 
-Slow (a venv of ~40 packages, then six notebooks) and it needs the package index and
+Slow (a venv of ~40 packages, then every notebook) and it needs the package index and
 pyenv's Python 3.12: it runs only with ``SCARA_ECOSYSTEM=1`` (``.ci/run`` sets it)::
 
     SCARA_ECOSYSTEM=1 .venv/bin/python -m pytest tests/ecosystem/test_colab.py -q
