@@ -17,7 +17,10 @@ Symbols (the paper's names)
 ``x, y, z``
     A point in frame 0.
 
-Every builder is cached: the model is built once per process.
+Every builder is cached: the model is built once per process, and the slow ones
+(``simplify``, ``solve``: about 2 s in all) also on disk, so that the next process,
+a notebook's kernel for one, reads sympy's own result back instead of deriving it
+again (:func:`_on_disk`; ``SCARA_LIB_CACHE_DIR`` says where, empty turns it off).
 
 Examples
 --------
@@ -27,7 +30,13 @@ Matrix([[a*cos(theta1) + c*cos(theta1 + theta2), a*sin(theta1) + c*sin(theta1 + 
 """
 from __future__ import annotations
 
+import functools
+import hashlib
+import os
+import sys
+import tempfile
 from functools import lru_cache
+from pathlib import Path
 
 import sympy as sp
 
@@ -43,6 +52,78 @@ __all__ = [
     "rot_x", "rot_z", "trans", "T1", "T2", "T3", "end_effector", "T0", "T0_inverse",
     "T0_transpose_error", "to_e", "fk_xyz", "horizontal_reach", "ik_solution", "fk_ik_residual",
 ]
+
+
+# ---------------------------------------------------------------- the derivations, kept on disk
+def cache_dir() -> Path | None:
+    """Where derived expressions are kept between processes, or None (not kept).
+
+    ``SCARA_LIB_CACHE_DIR`` if set (empty: nothing is kept), else the user's cache
+    directory: ``$XDG_CACHE_HOME/scara_lib`` (``~/.cache/scara_lib``), on Windows
+    ``%LOCALAPPDATA%\\scara_lib``.
+    """
+    env = os.environ.get("SCARA_LIB_CACHE_DIR")
+    if env is not None:
+        return Path(env) if env.strip() else None
+    if sys.platform == "win32" and os.environ.get("LOCALAPPDATA"):
+        return Path(os.environ["LOCALAPPDATA"]) / "scara_lib"
+    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    return Path(base) / "scara_lib"
+
+
+@lru_cache(maxsize=None)
+def _source_key() -> str:
+    """This module's source and sympy's version: a change of either derives anew."""
+    h = hashlib.sha256(Path(__file__).read_bytes())
+    h.update(sp.__version__.encode())
+    return h.hexdigest()[:16]
+
+
+def _is_derived(value) -> bool:
+    """What a builder returns: a sympy expression or matrix, or a tuple or dict of them."""
+    if isinstance(value, dict):
+        return all(isinstance(k, str) for k in value) and all(map(_is_derived, value.values()))
+    if isinstance(value, tuple):
+        return all(map(_is_derived, value))
+    return isinstance(value, (sp.Basic, sp.MatrixBase))
+
+
+def _on_disk(builder):
+    """Keep what ``builder(*args)`` derives in :func:`cache_dir`, as ``sympy.srepr`` text.
+
+    Deriving is sympy's work every time the cache has no entry; an entry is that
+    result written out exactly (``srepr``: every symbol with its assumptions) and
+    read back by evaluating it with sympy's names, which gives the same expression
+    (the tests check ``srepr`` round trips and equality with a fresh derivation).
+    Any problem with the cache (unwritable, a damaged entry) only means deriving
+    again: the cache can make a process faster, never wrong or failing.
+    """
+    @functools.wraps(builder)
+    def wrapper(*args):
+        where = cache_dir()
+        name = "-".join([builder.__name__, *map(str, args)])
+        path = None
+        if where is not None and name.replace("-", "").replace("_", "").isalnum():
+            try:
+                path = where / f"symbolic-{_source_key()}" / f"{name}.srepr"
+                text = path.read_text(encoding="utf-8")
+                value = eval(text, vars(sp).copy())   # noqa: S307 (sympy's srepr, our own cache)
+                if _is_derived(value):
+                    return value
+            except Exception:   # no entry yet, or a damaged one: derive
+                pass
+        value = builder(*args)
+        if path is not None:
+            try:
+                path.parent.mkdir(parents=True, exist_ok=True)
+                fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".tmp")
+                with os.fdopen(fd, "w", encoding="utf-8") as f:
+                    f.write(sp.srepr(value))
+                os.replace(tmp, path)   # atomic: a process reading at the same time sees all or nothing
+            except OSError:
+                pass
+        return value
+    return wrapper
 
 
 # ---------------------------------------------------------------- elementary transforms
@@ -78,12 +159,14 @@ def T1() -> sp.Matrix:
 
 
 @lru_cache(maxsize=None)
+@_on_disk
 def T2() -> sp.Matrix:
     """Eq. (6): ``T2 = T1 · Trans(a, 0, b) · Rz(θ2)``."""
     return sp.simplify(T1() * trans(a, 0, b) * rot_z(theta2))
 
 
 @lru_cache(maxsize=None)
+@_on_disk
 def T3() -> sp.Matrix:
     """Eq. (7): ``T3 = T2 · Trans(c, 0, -e - d) · Rx(π)``.
 
@@ -94,6 +177,7 @@ def T3() -> sp.Matrix:
 
 
 @lru_cache(maxsize=None)
+@_on_disk
 def end_effector() -> sp.Matrix:
     """Eq. (8): the end-effector point in frame 0, ``T3 · [0, 0, 0, 1]ᵀ`` (4 × 1)."""
     return sp.simplify(T3() * sp.Matrix([0, 0, 0, 1]))
@@ -106,6 +190,7 @@ def fk_xyz() -> tuple[sp.Expr, sp.Expr, sp.Expr]:
 
 
 @lru_cache(maxsize=None)
+@_on_disk
 def horizontal_reach() -> sp.Expr:
     """Distance of the end effector from the z0 axis, ``sqrt(x² + y²)`` of eq. (8).
 
@@ -129,6 +214,7 @@ def T0() -> sp.Matrix:
 
 
 @lru_cache(maxsize=None)
+@_on_disk
 def T0_inverse() -> sp.Matrix:
     """The true inverse of T0: frame "e" → frame 0 (the correct eq. 22).
 
@@ -139,6 +225,7 @@ def T0_inverse() -> sp.Matrix:
 
 
 @lru_cache(maxsize=None)
+@_on_disk
 def T0_transpose_error() -> sp.Matrix:
     """``T0ᵀ - T0⁻¹``: what the paper's eq. (22) gets wrong.
 
@@ -150,6 +237,7 @@ def T0_transpose_error() -> sp.Matrix:
 
 
 @lru_cache(maxsize=None)
+@_on_disk
 def to_e(name: str) -> sp.Matrix:
     """Eqs. (15)-(18): ``T0·T1``, ``T0·T2``, ``T0·T3`` and the end effector in "e".
 
@@ -165,6 +253,7 @@ def to_e(name: str) -> sp.Matrix:
 
 # ---------------------------------------------------------------- inverse kinematics (eq. 23)
 @lru_cache(maxsize=None)
+@_on_disk
 def ik_solution() -> dict[str, sp.Expr]:
     """Inverse kinematics derived from the forward equations (eq. 23).
 
@@ -202,6 +291,7 @@ def ik_solution() -> dict[str, sp.Expr]:
 
 
 @lru_cache(maxsize=None)
+@_on_disk
 def fk_ik_residual() -> tuple[sp.Expr, sp.Expr, sp.Expr]:
     """``FK(IK(x, y, z)) - (x, y, z)`` simplified, for either elbow (``σ² = 1``).
 

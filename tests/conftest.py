@@ -4,6 +4,10 @@ Session-scoped: the robots, scenes and plans are immutable (frozen dataclasses) 
 read by the tests, so one copy serves every test file.  ``tests/browser/conftest.py``
 adds the browser fixtures.
 """
+import os
+import shutil
+import tempfile
+
 import pytest
 
 from scara_lib import flood_fill, load_robot, load_scene, plan
@@ -15,6 +19,28 @@ ROBOTS = ["cobra600", "paper_scara"]
 # (neither folder is a package): "import file mismatch".  It has no doctests; it is
 # still loaded as a conftest, only not collected as a module.
 collect_ignore = ["conftest.py"]
+
+
+def pytest_configure(config):
+    """One symbolic cache for the run, of its own (:func:`scara_lib.symbolic.cache_dir`).
+
+    The first process that derives the kinematics (a worker, a notebook's kernel) keeps
+    sympy's results there and every later one reads them back, about 1.5 s less each;
+    the user's own cache is neither read nor written, so no earlier run can decide what
+    this one computes.  Set before pytest-xdist starts its workers and the kernels
+    their processes: they inherit it.
+    """
+    if hasattr(config, "workerinput") or "SCARA_LIB_CACHE_DIR" in os.environ:
+        return
+    config._scara_cache = tempfile.mkdtemp(prefix="scara-symbolic-")
+    os.environ["SCARA_LIB_CACHE_DIR"] = config._scara_cache
+
+
+def pytest_unconfigure(config):
+    where = getattr(config, "_scara_cache", None)
+    if where is not None:
+        os.environ.pop("SCARA_LIB_CACHE_DIR", None)
+        shutil.rmtree(where, ignore_errors=True)
 
 
 @pytest.fixture(scope="session", params=ROBOTS)

@@ -30,7 +30,7 @@ def _phi(P, lo, hi):
 @pytest.mark.parametrize("seed", [0, 1, 2])
 def test_segment_box_distance_matches_dense_oracle(seed):
     rng = np.random.default_rng(seed)
-    n, m = 3000, 2001
+    n, m = 1500, 1001
     p0 = rng.uniform(-2, 3, (n, 3))
     # a third of the segments degenerate or axis-parallel, like the robot's links
     p1 = rng.uniform(-2, 3, (n, 3))

@@ -3,6 +3,7 @@ import copy
 import dataclasses
 import json
 import pickle
+import sys
 
 import numpy as np
 import pytest
@@ -59,6 +60,92 @@ def test_symbolic_equals_lambdified_at_random_configurations(robot):
         T2s = np.array(S.T2().subs(vals).evalf(), dtype=float)
         np.testing.assert_allclose(T3n[k], T3s, atol=1e-12)
         np.testing.assert_allclose(robot.T2(t1[k], t2[k]), T2s, atol=1e-12)
+
+
+# ---------------------------------------------------------------- the derivations kept on disk
+#: every builder whose result is kept on disk, with its arguments
+ON_DISK = [("T2", ()), ("T3", ()), ("end_effector", ()), ("horizontal_reach", ()),
+           ("T0_inverse", ()), ("T0_transpose_error", ()), ("to_e", ("T3",)),
+           ("ik_solution", ()), ("fk_ik_residual", ())]
+
+
+def _uncached(name):
+    """The builder behind the process's lru_cache: the disk cache, then sympy."""
+    return getattr(S, name).__wrapped__
+
+
+def _entry(where, name, args=()):
+    return where / f"symbolic-{S._source_key()}" / ("-".join([name, *args]) + ".srepr")
+
+
+@pytest.mark.parametrize("name, args", ON_DISK, ids=[n for n, _ in ON_DISK])
+def test_what_the_disk_gives_back_is_what_sympy_derives(name, args, tmp_path, monkeypatch):
+    monkeypatch.setenv("SCARA_LIB_CACHE_DIR", str(tmp_path))
+    derived = _uncached(name).__wrapped__(*args)          # sympy's work, no cache at all
+    written = _uncached(name)(*args)                      # derives and writes the entry
+    entry = _entry(tmp_path, name, args)
+    assert entry.read_text(encoding="utf-8") == sp.srepr(derived)
+    read = _uncached(name)(*args)                         # read back from the entry
+    assert read is not written
+    assert sp.srepr(read) == sp.srepr(derived) and read == derived
+    assert type(read) is type(derived)
+
+
+def test_a_later_process_reads_the_entry_instead_of_deriving(tmp_path, monkeypatch):
+    # an entry that sympy would never derive shows that it is what was read
+    monkeypatch.setenv("SCARA_LIB_CACHE_DIR", str(tmp_path))
+    entry = _entry(tmp_path, "horizontal_reach")
+    entry.parent.mkdir(parents=True)
+    entry.write_text(sp.srepr(S.a + 7 * S.c), encoding="utf-8")
+    assert _uncached("horizontal_reach")() == S.a + 7 * S.c
+
+
+@pytest.mark.parametrize("damage", ["ImmutableDenseMatrix([[cos(Symbol('theta1'", "1", "[Integer(1)]",
+                                    "{'theta1': 2}", "__import__('os').getcwd()", ""])
+def test_a_damaged_entry_is_derived_again_and_replaced(damage, tmp_path, monkeypatch):
+    monkeypatch.setenv("SCARA_LIB_CACHE_DIR", str(tmp_path))
+    entry = _entry(tmp_path, "T2")
+    entry.parent.mkdir(parents=True)
+    entry.write_text(damage, encoding="utf-8")
+    assert _uncached("T2")() == S.T2()
+    assert entry.read_text(encoding="utf-8") == sp.srepr(S.T2())
+
+
+def test_an_unusable_cache_only_means_deriving(tmp_path, monkeypatch):
+    blocker = tmp_path / "a file"
+    blocker.write_text("not a directory")
+    monkeypatch.setenv("SCARA_LIB_CACHE_DIR", str(blocker))
+    assert _uncached("T2")() == S.T2()
+    assert blocker.read_text() == "not a directory"
+    monkeypatch.setenv("SCARA_LIB_CACHE_DIR", "")       # empty: nothing is kept
+    assert S.cache_dir() is None
+    assert _uncached("T2")() == S.T2()
+
+
+def test_an_argument_never_becomes_a_path(tmp_path, monkeypatch):
+    # were the name a path, "to_e-../../../evil.srepr" would lead out of the entries to a
+    # file of someone else's choosing, evaluated before to_e could refuse the name
+    monkeypatch.setenv("SCARA_LIB_CACHE_DIR", str(tmp_path))
+    (_entry(tmp_path, "to_e-..")).with_suffix("").mkdir(parents=True)
+    (tmp_path / "evil.srepr").write_text("Integer(1)")
+    with pytest.raises(ValueError, match="unknown name"):
+        _uncached("to_e")("../../../evil")
+    assert sorted(p.name for p in tmp_path.rglob("*")) == ["evil.srepr", f"symbolic-{S._source_key()}",
+                                                           "to_e-.."]
+
+
+def test_the_cache_follows_the_source_and_sympy(monkeypatch):
+    key = S._source_key()
+    assert key == S._source_key.__wrapped__()
+    monkeypatch.setattr(sp, "__version__", sp.__version__ + ".other")
+    assert S._source_key.__wrapped__() != key
+
+
+def test_the_default_cache_is_the_users(monkeypatch, tmp_path):
+    monkeypatch.delenv("SCARA_LIB_CACHE_DIR", raising=False)
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
+    if sys.platform != "win32":
+        assert S.cache_dir() == tmp_path / "scara_lib"
 
 
 # ---------------------------------------------------------------- numeric FK

@@ -55,3 +55,19 @@ def test_iteration_slider_shows_the_line_of_k(k, line, expected_iteration_line):
     assert stream["text"] == line + "\n"
     assert image["output_type"] == "display_data"
     assert plt.get_fignums() == []
+
+
+def test_widgets_still_work_after_every_widget_was_closed():
+    # W.Widget.close_all() is a notebook's usual clean-up; no widget of the course may share
+    # a part (a Layout) that it closes, or the next widget would fail to open
+    from scara_lib import load_robot
+    from scara_lib.widgets import teach_widget
+    world = load_world("paper_fig13")
+    first = iteration_slider(world)
+    W.Widget.close_all()
+    second = iteration_slider(world)
+    assert second is not first and second.children[0].layout.comm is not None
+    teach = teach_widget(load_robot("cobra600"), None)
+    sliders = [w for w in teach.children if isinstance(w, W.FloatSlider)]
+    assert sliders and len({id(w.layout) for w in sliders}) == len(sliders)
+    assert all(w.layout.width == "480px" for w in sliders)

@@ -22,8 +22,10 @@ import matplotlib.pyplot as plt
 __all__ = ["show_in", "show_error", "guarded", "wire"]
 
 
-#: the look of every slider of the course's widgets (a wide label, no update while dragging)
-SLIDER_STYLE = dict(continuous_update=False, style={"description_width": "110px"}, layout=W.Layout(width="480px"))
+#: the look of every slider of the course's widgets (a wide label, no update while dragging);
+#: the layout is a dict, not a ``W.Layout``: each widget gets a layout of its own, so that
+#: closing one (``W.Widget.close_all()``, a notebook's clean-up) cannot break the next widget
+SLIDER_STYLE = dict(continuous_update=False, style={"description_width": "110px"}, layout={"width": "480px"})
 #: the same for dropdowns (which have no ``continuous_update``)
 DROPDOWN_STYLE = {k: v for k, v in SLIDER_STYLE.items() if k != "continuous_update"}
 

@@ -29,6 +29,8 @@ from pathlib import Path
 
 import pytest
 
+import jlab_driver as jd
+
 REPO = Path(__file__).resolve().parents[2]
 NOTEBOOKS = REPO / "notebooks"
 
@@ -120,13 +122,18 @@ class LabServer:
     root: Path          # the temporary copy of notebooks/ the server serves
     log: Path
     proc: subprocess.Popen
+    runtime: Path       # the server's runtime dir: the kernels' connection files
+    #: the one kernel the tests' notebooks share (``jlab_driver.use_shared_kernel``), once started
+    kernel_id: str | None = None
 
     def url(self, path: str) -> str:
         sep = "&" if "?" in path else "?"
         return f"{self.base_url}{path}{sep}token={self.token}"
 
-    def api(self, path: str, method: str = "GET"):
-        req = urllib.request.Request(self.url(path), method=method)
+    def api(self, path: str, method: str = "GET", body: dict | None = None):
+        data = None if body is None else json.dumps(body).encode()
+        req = urllib.request.Request(self.url(path), method=method, data=data,
+                                     headers={"Content-Type": "application/json"} if data else {})
         with urllib.request.urlopen(req, timeout=10) as r:
             body = r.read()
         return json.loads(body) if body else None
@@ -203,7 +210,7 @@ def lab_server(browser_required, tmp_path_factory):
     logf = open(log, "wb")
     proc = subprocess.Popen(cmd, cwd=root, env=env, stdout=logf, stderr=subprocess.STDOUT)
     server = LabServer(base_url=f"http://127.0.0.1:{port}", token=token, root=root,
-                       log=log, proc=proc)
+                       log=log, proc=proc, runtime=Path(env["JUPYTER_RUNTIME_DIR"]))
     try:
         deadline = time.monotonic() + SERVER_START_TIMEOUT
         while True:
@@ -272,9 +279,12 @@ def page(request, lab_context, lab_server, screenshot_dir):
         yield pg
     finally:
         pg.close()
-        # stop this test's kernels: later notebooks get the machine to themselves
+        # the shared kernel is emptied for the next test (or stopped, if that fails); any
+        # other kernel is stopped: later notebooks get the machine to themselves
+        jd.reset_shared_kernel(lab_server)
         try:
             for s in lab_server.api("/api/sessions"):
-                lab_server.api(f"/api/sessions/{s['id']}", method="DELETE")
+                if s["kernel"]["id"] != lab_server.kernel_id:
+                    lab_server.api(f"/api/sessions/{s['id']}", method="DELETE")
         except Exception:
             pass

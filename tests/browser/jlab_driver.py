@@ -69,8 +69,61 @@ def _command(page, command: str) -> None:
     page.evaluate("(cmd) => { window.jupyterapp.commands.execute(cmd); }", command)
 
 
+#: run in the shared kernel after each test: no widget, figure or name of one test is seen by
+#: the next (``%reset -f`` empties the namespace; the modules stay imported, which is the point)
+_RESET = ("import ipywidgets as _w, matplotlib.pyplot as _plt\n"
+          "_w.Widget.close_all(); _plt.close('all')\n"
+          "%reset -f\n")
+
+
+def use_shared_kernel(server, name: str) -> None:
+    """Give notebook ``name`` the kernel the tests share, before JupyterLab opens it.
+
+    Each test's notebook used to start a kernel of its own, which then imported numpy,
+    matplotlib, sympy and ``scara_lib`` again: about 2 s of a core per test.  One kernel
+    serves them all instead: its session is moved to ``name`` (JupyterLab, finding a
+    session at the path it opens, connects the notebook to that session's kernel), and
+    after each test :func:`reset_shared_kernel` empties it.  The first test starts it.
+    """
+    if server.kernel_id is not None:
+        for s in server.api("/api/sessions"):
+            if s["kernel"]["id"] == server.kernel_id:
+                server.api(f"/api/sessions/{s['id']}", method="PATCH", body={"path": name, "name": name})
+                return
+    s = server.api("/api/sessions", method="POST",
+                   body={"path": name, "name": name, "type": "notebook", "kernel": {"name": "python3"}})
+    server.kernel_id = s["kernel"]["id"]
+
+
+def reset_shared_kernel(server, timeout: float = 30.0) -> None:
+    """Empty the shared kernel (:data:`_RESET`); stop it if that fails, so that the next
+    test starts a fresh one rather than inherit a kernel in an unknown state."""
+    if server.kernel_id is None:
+        return
+    from jupyter_client import BlockingKernelClient
+    kc = None
+    try:
+        kc = BlockingKernelClient(connection_file=str(server.runtime / f"kernel-{server.kernel_id}.json"))
+        kc.load_connection_file()
+        kc.start_channels()
+        reply = kc.execute_interactive(_RESET, timeout=timeout, output_hook=lambda msg: None)
+        if reply["content"]["status"] != "ok":
+            raise RuntimeError(f"the reset failed: {reply['content']}")
+    except Exception:
+        try:
+            server.api(f"/api/kernels/{server.kernel_id}", method="DELETE")
+        except Exception:
+            pass
+        server.kernel_id = None
+    finally:
+        if kc is not None:
+            kc.stop_channels()
+
+
 def open_notebook(page, server, name: str) -> None:
-    """Open ``name`` in a fresh, empty workspace and wait for its kernel to be idle."""
+    """Open ``name`` in a fresh, empty workspace, on the tests' shared kernel
+    (:func:`use_shared_kernel`), and wait for the kernel to be idle."""
+    use_shared_kernel(server, name)
     ws = f"browser-test-{next(_workspace_ids)}"
     page.goto(server.url(f"/lab/workspaces/{ws}/tree/{name}"), wait_until="domcontentloaded")
     page.wait_for_function(f"() => {_PANEL_JS}() !== null", timeout=TIMEOUT_MS)
