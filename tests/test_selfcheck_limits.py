@@ -226,6 +226,69 @@ def test_the_in_process_fallback_by_interrupt_and_by_async_exception():
     assert signal.getsignal(signal.SIGINT) is old
 
 
+def _watchdogs():
+    return [t for t in threading.enumerate() if t.name == "scara-check-deadline" and t.is_alive()]
+
+
+def _gone(deadline=2.0):
+    """Wait until no watchdog of _async_limit is left; True if none is."""
+    end = time.monotonic() + deadline
+    while _watchdogs() and time.monotonic() < end:
+        time.sleep(0.01)
+    return not _watchdogs()
+
+
+class _LockRaisingOnce:
+    """A lock whose first ``with`` in the checked thread raises ``expired``: an exception the
+    watchdog sent, raised at that call (where the eval breaker may raise it, any time)."""
+
+    def __init__(self, expired):
+        self._lock, self._expired, self._raised = threading.Lock(), expired, False
+        self._owner = threading.get_ident()
+
+    def __enter__(self):
+        self._lock.acquire()
+        if not self._raised and threading.get_ident() == self._owner:
+            self._raised = True
+            self._lock.release()
+            raise self._expired()
+        return self
+
+    def __exit__(self, *exc):
+        self._lock.release()
+
+
+def test_the_thread_limit_stops_its_watchdog_whenever_the_last_exception_lands(monkeypatch):
+    """An exception of the watchdog's raised while the block ends is swallowed there, and
+    the watchdog stops: one left running would send its exception to this thread (or to
+    a later thread given the same id) every 50 ms, in whatever runs next."""
+    assert _gone()
+    expired = type("E", (_report._TookTooLong,), {})
+    fake = type(threading)("threading")
+    fake.__dict__.update(vars(threading))
+    fake.Lock = lambda: _LockRaisingOnce(expired)
+    monkeypatch.setattr(_report, "threading", fake)
+    with _report._async_limit(30.0, expired):
+        pass
+    assert _gone()
+    monkeypatch.undo()
+    # and for real: a plain loop stopped again and again, the exception landing where it may
+    for _ in range(10):
+        expired = type("E", (_report._TookTooLong,), {})
+        with pytest.raises(expired):
+            with _report._async_limit(0.02, expired):
+                spin()
+    assert _gone()
+    t0 = time.monotonic()
+    while time.monotonic() - t0 < 0.2:            # nothing pending reaches later code
+        sum(range(100))
+
+
+def spin():
+    while True:
+        pass
+
+
 # ======================================================================= a check in a thread
 @pytest.mark.parametrize("student", [bare_except_sleep, bare_except_busy, finally_continue],
                          ids=lambda f: f.__name__)

@@ -448,13 +448,14 @@ def _async_limit(seconds: float, expired: type):
         return
     tid = ctypes.c_ulong(threading.get_ident())
     lock, done = threading.Lock(), threading.Event()
+    ended: list[None] = []      # the block's end, set by one C call (list.append)
 
     def watch():
         if done.wait(seconds):
             return
         while True:
             with lock:
-                if done.is_set():
+                if ended:
                     return
                 set_async(tid, ctypes.py_object(expired))
             if done.wait(_RETRY):
@@ -464,12 +465,27 @@ def _async_limit(seconds: float, expired: type):
     try:
         yield
     finally:
-        with lock:
-            done.set()                          # no more from now on
-        try:                                    # one still pending is raised here, at the call
-            _noop()                             # (clearing it with SetAsyncExc(NULL) would leave
-        except expired:                         # Python 3.11's eval breaker set: a hang)
-            pass
+        # A sent exception is raised at this thread's next check of the eval breaker, which
+        # may be right after any call below (``threading.Event.set`` is Python code: even
+        # inside it).  So the end is marked first, by a C call that completes before any
+        # check, and every raise that can still come is inside a ``try``: the one pending
+        # when the block ended, and one the watchdog sent after its last look (waiting for
+        # its lock makes sure that send is done).  Had the end been marked later, an
+        # exception raised before it would leave the watchdog sending to this thread id
+        # for good (and CPython gives a dead thread's id to a new thread).
+        try:
+            ended.append(None)
+            with lock:
+                pass
+            _noop()                             # one still pending is raised here at the latest
+        except expired:                         # (clearing it with SetAsyncExc(NULL) would leave
+            try:                                # Python 3.11's eval breaker set: a hang)
+                with lock:
+                    pass
+                _noop()
+            except expired:
+                pass
+        done.set()                              # wakes the watchdog (it would stop at its next look)
 
 
 @contextmanager
