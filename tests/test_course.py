@@ -61,11 +61,8 @@ def test_each_notebook_opens_with_time_objectives_and_prerequisites(path):
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name[:2])
 def test_each_notebook_ends_with_a_summary_and_links_to_its_neighbours(path):
-    cells = _markdown(path)
-    last = cells[-1]
-    # the last section is the summary (it may hold a cell that prints its measured points)
-    headings = [h for c in cells for h in re.findall(r"^#{1,3} .*$", c, re.M)]
-    assert headings[-1] == "## Summary", headings[-3:]
+    last = _markdown(path)[-1]
+    assert "## Summary" in last
     nav = re.search(r"\*\*Previous:\*\* (.+?) · \*\*Next:\*\* (.+)", last)
     assert nav, last[-300:]
     i = NOTEBOOKS.index(path)
