@@ -43,6 +43,48 @@ def pytest_unconfigure(config):
         shutil.rmtree(where, ignore_errors=True)
 
 
+@pytest.hookimpl(optionalhook=True)
+def pytest_xdist_make_scheduler(config, log):
+    """pyproject's ``--dist loadscope``, with every test of ``tests/browser`` one unit.
+
+    Each unit goes to one worker whole (a notebook's cells, a test module).  The browser
+    tests of three modules would otherwise start a JupyterLab server and a Chromium on each
+    worker they land on; as one unit they share one of each, and one JupyterLab page.
+    """
+    if config.getvalue("dist") != "loadscope":
+        return None
+    from xdist.scheduler import LoadScopeScheduling
+
+    class BrowserTogether(LoadScopeScheduling):
+        def _split_scope(self, nodeid: str) -> str:
+            if nodeid.startswith("tests/browser/"):
+                return "tests/browser"
+            return super()._split_scope(nodeid)
+
+    return BrowserTogether(config, log)
+
+
+#: the units handed out right after the browser tests (see ``pytest_collection_modifyitems``)
+WAITING_UNITS = ("tests/test_selfcheck_limits.py",)
+
+
+def pytest_collection_modifyitems(config, items):
+    """The self-check limit tests, right after the browser tests.
+
+    They wait for deadlines by design (a minute of waiting, a quarter of it on a core): beside
+    the browser tests, whose Chromium, JupyterLab and kernel keep a core busy, that wait
+    costs the run nothing; at the end of the run it was a minute of one idle core.
+    pytest-xdist hands the units out in this order (pyproject: ``--no-loadscope-reorder``).
+    """
+    waiting = [it for it in items if it.nodeid.split("::")[0] in WAITING_UNITS]
+    if not waiting:
+        return
+    rest = [it for it in items if it.nodeid.split("::")[0] not in WAITING_UNITS]
+    browser = [i for i, it in enumerate(rest) if it.nodeid.startswith("tests/browser/")]
+    at = browser[-1] + 1 if browser else 0
+    items[:] = rest[:at] + waiting + rest[at:]
+
+
 @pytest.fixture(scope="session", params=ROBOTS)
 def robot(request):
     """Each robot of ``data/robots`` used by the tests, in turn."""

@@ -23,6 +23,7 @@ import os
 import signal
 import subprocess
 import sys
+import textwrap
 import threading
 import time
 import warnings
@@ -484,6 +485,21 @@ def test_a_student_that_ends_its_process_is_reported_and_the_check_goes_on(stude
     assert "First failing case: case 2 of 14" in rep.text
     assert rep.n_passed == 7                   # every child dies at its 2nd case; the next one goes on
     assert took < 10.0
+
+
+def test_a_crash_in_the_child_prints_no_fault_dump_into_the_callers_terminal():
+    """The report says the student's code was killed; the fault handler the caller enabled
+    (pytest and ipykernel do) must not print the child's C-level dump beside it."""
+    code = textwrap.dedent("""
+        import os, signal
+        from scara_lib.exercises import check_neighbours
+        rep = check_neighbours(lambda *a: os.kill(os.getpid(), signal.SIGSEGV), draw=False)
+        print("killed by SIGSEGV" in rep.text)
+    """)
+    r = subprocess.run([sys.executable, "-X", "faulthandler", "-c", code], capture_output=True, text=True,
+                       timeout=120, env={**os.environ, "MPLBACKEND": "Agg"})
+    assert r.returncode == 0 and r.stdout.split()[-1] == "True", r.stdout + r.stderr
+    assert "Fatal Python error" not in r.stderr, r.stderr
 
 
 def test_what_the_student_prints_is_passed_on_in_order(mode, capsys):

@@ -18,6 +18,7 @@ import builtins
 import contextlib
 import copy
 import decimal
+import faulthandler
 import functools
 import gc
 import io
@@ -710,6 +711,10 @@ def _child_main(reader, writer, mem, base_us: int, body, leader: bool) -> None:
             except OSError:
                 pass
         _IN_CHILD = True
+        # a crash of the student's code here is the report's to tell ("killed by SIGSEGV"):
+        # the parent's fault handler (pytest's, ipykernel's) would print a C-level dump of
+        # this copy's frames into the parent's terminal as well
+        faulthandler.disable()
         gc.freeze()                             # the parent's objects: no copy-on-write by the gc
         try:
             signal.set_wakeup_fd(-1)            # the parent's event loop (Jupyter) is not ours

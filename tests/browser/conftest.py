@@ -61,6 +61,8 @@ def pytest_configure(config):
 def pytest_runtest_makereport(item, call):
     outcome = yield
     rep = outcome.get_result()
+    if rep.failed:
+        item._scara_failed = True       # the shared page is not reused after it (``page``)
     if rep.when != "call" or not rep.failed:
         return
     page = getattr(item, "_scara_page", None)
@@ -265,20 +267,47 @@ def lab_context(browser, lab_server):
         context.close()
 
 
+@pytest.fixture(scope="session")
+def _lab_pages(lab_context):
+    """The page the JupyterLab tests share, once opened (``[]`` before the first test)."""
+    pages: list = []
+    yield pages
+    for pg in pages:
+        pg.close()
+
+
 @pytest.fixture
-def page(request, lab_context, lab_server, screenshot_dir):
-    """A fresh page; only 127.0.0.1 can be reached (Chromium's own resolver refuses every
-    other host: ``--host-resolver-rules`` in ``CHROMIUM_ARGS``, no request goes through Python)."""
-    pg = lab_context.new_page()
-    errors: list[str] = []
-    pg.on("pageerror", lambda exc: errors.append(str(exc)))
-    pg.scara_page_errors = errors
+def page(request, lab_context, lab_server, screenshot_dir, _lab_pages):
+    """The JupyterLab page; only 127.0.0.1 can be reached (Chromium's own resolver refuses every
+    other host: ``--host-resolver-rules`` in ``CHROMIUM_ARGS``, no request goes through Python).
+
+    The tests share one page, so JupyterLab loads once (about 3 s of a core a test):
+    each test's notebook is opened in it after the last one's documents were closed
+    (``jlab_driver.open_notebook``).  After a failed test the page is closed, and the
+    next test starts on a fresh one, so no failure leaves a dialog or a half-open panel
+    to the next.
+    """
+    if not _lab_pages:
+        pg = lab_context.new_page()
+        # the handler reads the attribute each time: each test gets its own list below
+        pg.on("pageerror", lambda exc, pg=pg: pg.scara_page_errors.append(str(exc)))
+        _lab_pages.append(pg)
+    pg = _lab_pages[0]
+    pg.scara_page_errors = []
     request.node._scara_page = pg
     request.node._scara_shot_dir = screenshot_dir
     try:
         yield pg
     finally:
-        pg.close()
+        fresh = getattr(request.node, "_scara_failed", False)
+        if not fresh:
+            try:
+                jd.close_documents(pg)
+            except Exception:
+                fresh = True
+        if fresh:
+            _lab_pages.clear()
+            pg.close()
         # the shared kernel is emptied for the next test (or stopped, if that fails); any
         # other kernel is stopped: later notebooks get the machine to themselves
         jd.reset_shared_kernel(lab_server)

@@ -121,14 +121,42 @@ def reset_shared_kernel(server, timeout: float = 30.0) -> None:
 
 
 def open_notebook(page, server, name: str) -> None:
-    """Open ``name`` in a fresh, empty workspace, on the tests' shared kernel
-    (:func:`use_shared_kernel`), and wait for the kernel to be idle."""
+    """Open ``name`` on the tests' shared kernel (:func:`use_shared_kernel`) and wait for the
+    kernel to be idle.
+
+    A page that already runs JupyterLab (the tests share one, ``conftest.page``) opens it with
+    ``docmanager:open`` after :func:`close_documents`: loading JupyterLab itself again took
+    about 3 s a test.  A fresh page loads JupyterLab in a new, empty workspace.
+    """
+    loaded = page.url.startswith(server.base_url) and page.evaluate("() => !!window.jupyterapp")
+    if loaded:
+        close_documents(page)
     use_shared_kernel(server, name)
-    ws = f"browser-test-{next(_workspace_ids)}"
-    page.goto(server.url(f"/lab/workspaces/{ws}/tree/{name}"), wait_until="domcontentloaded")
-    page.wait_for_function(f"() => {_PANEL_JS}() !== null", timeout=TIMEOUT_MS)
+    if loaded:
+        page.evaluate("(path) => { window.jupyterapp.commands.execute('docmanager:open', {path}); }", name)
+    else:
+        ws = f"browser-test-{next(_workspace_ids)}"
+        page.goto(server.url(f"/lab/workspaces/{ws}/tree/{name}"), wait_until="domcontentloaded")
+    page.wait_for_function(f"(path) => {{ const p = {_PANEL_JS}(); return p !== null && p.context.path === path; }}",
+                           arg=name, timeout=TIMEOUT_MS)
     page.locator(".jp-Notebook").first.wait_for(state="visible", timeout=TIMEOUT_MS)
     wait_kernel_idle(page)
+
+
+def close_documents(page) -> None:
+    """Close every document and panel of the page's JupyterLab without a "save?" dialog
+    (a notebook that ran is modified: it is marked clean first; the files are the tests'
+    own copies) and wait until none is left."""
+    page.evaluate("""() => {
+      const app = window.jupyterapp;
+      for (const w of Array.from(app.shell.widgets('main'))) {
+        if (w.context && w.context.model) { w.context.model.dirty = false; }
+      }
+      app.commands.execute('application:close-all');
+    }""")
+    page.wait_for_function("""() => Array.from(window.jupyterapp.shell.widgets('main'))
+                                 .every(w => !w.context && !w.node.classList.contains('jp-LogConsolePanel'))""",
+                           timeout=TIMEOUT_MS)
 
 
 def wait_kernel_idle(page, timeout: float = TIMEOUT_MS / 1000) -> None:
