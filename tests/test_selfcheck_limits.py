@@ -239,6 +239,31 @@ def _gone(deadline=2.0):
     return not _watchdogs()
 
 
+def sleeper(*a):
+    while True:
+        time.sleep(0.01)
+
+
+@pytest.mark.parametrize("limit", [_report._interrupt_limit, _report._alarm_limit],
+                         ids=["interrupt", "alarm"])
+def test_a_deadline_never_stops_the_code_that_opened_the_block(limit):
+    """The kill switch hooks only the frames running inside the block.  It used to hook the
+    caller's frames too, and raise again at the caller's own ``with`` line as the block
+    ended, which skipped the limit's exit while the first exception kept its frames alive
+    (here ``info``): the limit's handler and watchdog outlived the block, and a later check
+    swallowed the stop a student pressed."""
+    handlers = signal.getsignal(signal.SIGINT), signal.getsignal(signal.SIGALRM)
+    trace = sys.gettrace()
+    E = type("E", (_report._TookTooLong,), {})
+    with pytest.raises(E) as info:              # ``info`` keeps the block's frames alive
+        with limit(0.05, E):
+            sleeper()
+    assert (signal.getsignal(signal.SIGINT), signal.getsignal(signal.SIGALRM)) == handlers
+    assert sys.gettrace() is trace
+    assert info.value.__context__ is None       # the block's own exception, not a second one
+    assert _gone()
+
+
 class _LockRaisingOnce:
     """A lock whose first ``with`` in the checked thread raises ``expired``: an exception the
     watchdog sent, raised at that call (where the eval breaker may raise it, any time)."""

@@ -295,13 +295,30 @@ class _KillSwitch:
 
     def __init__(self, expired: type):
         self.expired, self.on, self.saved, self.old_trace = expired, False, [], None
+        # Made when the block is entered (in the limit's generator, under contextlib's
+        # __enter__): the frames that opened the block, which stay on the stack below it.
+        # A deadline stops the code inside the block, never the code that opened it: a
+        # raise at the ``with`` line itself, as the block ends, would skip the limit's own
+        # exit (its handler and its watchdog would outlive the block).
+        # The frames themselves are held, not only their ids: a frame that ends gives its
+        # id to the next one made (contextlib's __enter__ frame, to the student's).
+        frame, self.outer = sys._getframe(2), {}
+        while frame is not None:
+            self.outer[id(frame)] = frame
+            frame = frame.f_back
+
+    def spares(self, frame) -> bool:
+        """True for a frame no deadline interrupts: the runner's, contextlib's, or one that
+        opened the block."""
+        return _ours(frame) or self.outer.get(id(frame)) is frame
 
     def arm(self, frame) -> None:
         if not self.on:
             self.on, self.old_trace = True, sys.gettrace()
         sys.settrace(self._global)
         saved = {id(f) for f, _ in self.saved}
-        while frame is not None:                # frames already running need their own hook
+        # the frames already running inside the block need their own hook
+        while frame is not None and self.outer.get(id(frame)) is not frame:
             if id(frame) not in saved:
                 self.saved.append((frame, frame.f_trace))
             frame.f_trace = self._local
@@ -311,11 +328,12 @@ class _KillSwitch:
         return self._local
 
     def _local(self, frame, event, arg):
-        if self.on and event == "line" and not _ours(frame):
+        if self.on and event == "line" and not self.spares(frame):
             raise self.expired()
         return self._local
 
     def disarm(self) -> None:
+        self.outer = {}                         # the block ends: its callers' frames are let go
         if not self.on:
             return
         self.on = False
@@ -361,7 +379,7 @@ def _alarm_limit(seconds: float, expired: type):
             return
         state["expired"] = True
         arm()                                   # and again every _RETRY s until the block ends
-        if _ours(frame):                        # the runner itself: the next interrupt will do
+        if switch.spares(frame):                # the runner itself: the next interrupt will do
             return
         switch.arm(frame)
         raise expired()
@@ -408,7 +426,7 @@ def _interrupt_limit(seconds: float, expired: type):
         if not state["expired"]:
             _call_handler(c_handler, signum, frame)     # not ours: the student pressed stop
             return
-        if _ours(frame):
+        if switch.spares(frame):
             return
         switch.arm(frame)
         raise expired()
@@ -431,9 +449,11 @@ def _interrupt_limit(seconds: float, expired: type):
         yield
     finally:
         state["exiting"] = True
+        # the switch first: while it is on, any Python code outside this module (Event.set
+        # is threading.py's) would raise the deadline here and skip the rest of this exit
+        switch.disarm()
         with lock:
             done.set()
-        switch.disarm()
         signal.signal(signal.SIGINT, c_handler)   # a pending interrupt reaches ours first
 
 
