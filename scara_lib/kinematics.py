@@ -163,7 +163,9 @@ def numeric() -> Mapping[str, Callable]:
         ``"cos_theta2"(x, y, a, c)``, ``"theta2"(D, sigma)``,
         ``"theta1"(x, y, theta2, a, c)``, ``"d"(z, b, e)`` (eq. 23);
         ``"z"(d, b, e)`` the end effector's height (the z row of eq. 8) and
-        ``"reach"(theta2, a, c)`` its distance from the z0 axis.
+        ``"reach"(theta2, a, c)`` its distance from the z0 axis;
+        ``"jacobian"(theta1, theta2, d, a, c)`` → (..., 3, 3) and
+        ``"jacobian_det"(theta2, a, c)``, the Jacobian of eq. (8) and its determinant.
     """
     ik = S.ik_solution()
     D = sp.Symbol("D", real=True)
@@ -180,6 +182,8 @@ def numeric() -> Mapping[str, Callable]:
         "d": sp.lambdify((S.z, S.b, S.e), ik["d"], "numpy"),
         "z": sp.lambdify((S.d, S.b, S.e), S.fk_xyz()[2], "numpy"),
         "reach": sp.lambdify((S.theta2, S.a, S.c), S.horizontal_reach(), "numpy"),
+        "jacobian": lambdify_matrix(S.jacobian(), (S.theta1, S.theta2, S.d, S.a, S.c)),
+        "jacobian_det": sp.lambdify((S.theta2, S.a, S.c), S.jacobian_det(), "numpy"),
     }
     return MappingProxyType(fns)
 
@@ -422,6 +426,53 @@ class Scara:
         """
         theta1, theta2, d = _joints(theta1=theta1, theta2=theta2, d=d)
         return numeric()["fk"](theta1, theta2, d, self.a, self.b, self.c, self.e)[..., :3, 0]
+
+    # -- velocities: the Jacobian of eq. (8) ---------------------------------------
+    def jacobian(self, theta1, theta2, d) -> np.ndarray:
+        """The Jacobian ``J = ∂(x, y, z) / ∂(θ1, θ2, d)`` of eq. (8) (:func:`scara_lib.symbolic.jacobian`).
+
+        Parameters
+        ----------
+        theta1, theta2 : array_like, radians
+        d : array_like, metres
+
+        Returns
+        -------
+        ndarray, shape (..., 3, 3)
+            Row i, column k: ``∂p_i / ∂q_k``; the end effector's velocity is ``J @ q̇``
+            (metres per second for q̇ in rad/s, rad/s and m/s).
+
+        Examples
+        --------
+        >>> from scara_lib import load_robot
+        >>> cobra = load_robot("cobra600")                 # a = 0.325 m, c = 0.275 m
+        >>> J = cobra.jacobian(0.0, 0.0, 0.1)               # the stretched arm, along x0
+        >>> J.round(3) + 0.0                                # (+ 0.0: no negative zeros)
+        array([[ 0.   ,  0.   ,  0.   ],
+               [ 0.6  ,  0.275,  0.   ],
+               [ 0.   ,  0.   , -1.   ]])
+
+        No joint speed moves the stretched arm's end effector along x0 (the first row is
+        zero): the configuration is singular, ``det J = 0``.
+        """
+        theta1, theta2, d = _joints(theta1=theta1, theta2=theta2, d=d)
+        return numeric()["jacobian"](theta1, theta2, d, self.a, self.c)
+
+    def manipulability(self, theta1, theta2, d) -> np.ndarray:
+        """Yoshikawa's manipulability ``sqrt(det(J Jᵀ)) = |det J| = a·c·|sin θ2|``, m².
+
+        The volume of the end effector's velocities that unit joint speeds reach; zero at the
+        singular configurations θ2 = 0 and ±π (:func:`scara_lib.symbolic.jacobian_det`).
+
+        Returns
+        -------
+        ndarray, shape (...)
+            The broadcast shape of the three arguments.
+        """
+        theta1, theta2, d = _joints(theta1=theta1, theta2=theta2, d=d)
+        shape = np.broadcast_shapes(theta1.shape, theta2.shape, d.shape)
+        det = numeric()["jacobian_det"](theta2, self.a, self.c)
+        return np.broadcast_to(np.abs(np.asarray(det, dtype=float)), shape).copy()
 
     # -- inverse kinematics (eq. 23) -------------------------------------------
     def ik(self, x, y, z):

@@ -50,7 +50,8 @@ sigma = sp.Symbol("sigma", real=True)
 __all__ = [
     "theta1", "theta2", "d", "a", "b", "c", "e", "c1", "c2", "c3", "x", "y", "z", "sigma",
     "rot_x", "rot_z", "trans", "T1", "T2", "T3", "end_effector", "T0", "T0_inverse",
-    "T0_transpose_error", "to_e", "fk_xyz", "horizontal_reach", "ik_solution", "fk_ik_residual",
+    "T0_transpose_error", "to_e", "fk_xyz", "horizontal_reach", "jacobian", "jacobian_det",
+    "ik_solution", "fk_ik_residual",
 ]
 
 
@@ -200,6 +201,41 @@ def horizontal_reach() -> sp.Expr:
     """
     X, Y, _ = fk_xyz()
     return sp.sqrt(sp.trigsimp(sp.expand(X**2 + Y**2)))
+
+
+# ---------------------------------------------------------------- velocities: the Jacobian
+@lru_cache(maxsize=None)
+@_on_disk
+def jacobian() -> sp.Matrix:
+    """The Jacobian of eq. (8), ``J = ∂(x, y, z) / ∂(θ1, θ2, d)`` (3 × 3).
+
+    Column k is the end effector's velocity per unit speed of joint k: ``ṗ = J(q)·q̇``.
+    sympy differentiates the forward equations (:func:`fk_xyz`); nothing is typed:
+
+    >>> jacobian()
+    Matrix([
+    [-a*sin(theta1) - c*sin(theta1 + theta2), -c*sin(theta1 + theta2),  0],
+    [ a*cos(theta1) + c*cos(theta1 + theta2),  c*cos(theta1 + theta2),  0],
+    [                                      0,                       0, -1]])
+    """
+    return sp.simplify(sp.Matrix(fk_xyz()).jacobian(sp.Matrix([theta1, theta2, d])))
+
+
+@lru_cache(maxsize=None)
+@_on_disk
+def jacobian_det() -> sp.Expr:
+    """``det J`` of :func:`jacobian`: ``-a·c·sin θ2``.
+
+    The planar block (x, y by θ1, θ2) has the determinant ``a·c·sin θ2``; the quill adds
+    the factor ``∂z/∂d = -1``.  It vanishes at θ2 = 0 (the stretched arm) and θ2 = ±π
+    (the folded one): there the arm cannot move its end effector along the line of its
+    links, and near there a small step of the end effector needs a large step of θ1, θ2.
+    Where the elbow changes (θ2 crosses 0), the arm passes through this singularity.
+
+    >>> jacobian_det()
+    -a*c*sin(theta2)
+    """
+    return sp.simplify(jacobian().det())
 
 
 # ---------------------------------------------------------------- workspace frame "e"

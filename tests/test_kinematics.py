@@ -66,7 +66,7 @@ def test_symbolic_equals_lambdified_at_random_configurations(robot):
 #: every builder whose result is kept on disk, with its arguments
 ON_DISK = [("T2", ()), ("T3", ()), ("end_effector", ()), ("horizontal_reach", ()),
            ("T0_inverse", ()), ("T0_transpose_error", ()), ("to_e", ("T3",)),
-           ("ik_solution", ()), ("fk_ik_residual", ())]
+           ("ik_solution", ()), ("fk_ik_residual", ()), ("jacobian", ()), ("jacobian_det", ())]
 
 
 def _uncached(name):
@@ -170,6 +170,48 @@ def test_fk_broadcasts_any_shape(robot):
     T = robot.T3(np.zeros((2, 5)), 0.3, 0.0)
     assert T.shape == (2, 5, 4, 4)
     np.testing.assert_allclose(T[..., 3, :], np.broadcast_to([0, 0, 0, 1], (2, 5, 4)))
+
+
+# ---------------------------------------------------------------- the Jacobian
+def test_the_jacobian_is_the_hand_derived_one_and_its_determinant_minus_a_c_sin_theta2():
+    t1, t2 = S.theta1, S.theta2
+    by_hand = sp.Matrix([[-S.a * sp.sin(t1) - S.c * sp.sin(t1 + t2), -S.c * sp.sin(t1 + t2), 0],
+                         [S.a * sp.cos(t1) + S.c * sp.cos(t1 + t2), S.c * sp.cos(t1 + t2), 0],
+                         [0, 0, -1]])
+    assert sp.simplify(S.jacobian() - by_hand) == sp.zeros(3, 3)
+    assert sp.simplify(S.jacobian_det() + S.a * S.c * sp.sin(t2)) == 0
+    # the planar block alone: a·c·sin θ2 (Lynch & Park ch. 5)
+    assert sp.simplify(S.jacobian()[:2, :2].det() - S.a * S.c * sp.sin(t2)) == 0
+
+
+def test_the_lambdified_jacobian_is_the_numeric_derivative_of_fk(robot):
+    t1, t2, d = random_q(robot, 200, seed=7)
+    J = robot.jacobian(t1, t2, d)
+    assert J.shape == (200, 3, 3)
+    h = 1e-6
+    for k in range(3):
+        step = [np.zeros(200)] * 3
+        step[k] = np.full(200, h)
+        plus = robot.fk(t1 + step[0], t2 + step[1], d + step[2])
+        minus = robot.fk(t1 - step[0], t2 - step[1], d - step[2])
+        np.testing.assert_allclose(J[:, :, k], (plus - minus) / (2 * h), atol=1e-8)
+
+
+def test_the_jacobian_broadcasts_and_its_determinant_is_the_manipulability(robot):
+    J = robot.jacobian(np.zeros((4, 1)), np.linspace(-3, 3, 5), 0.1)
+    assert J.shape == (4, 5, 3, 3)
+    w = robot.manipulability(np.zeros((4, 1)), np.linspace(-3, 3, 5), 0.1)
+    assert w.shape == (4, 5)
+    np.testing.assert_allclose(w, np.abs(np.linalg.det(J)), atol=1e-12)
+    np.testing.assert_allclose(w, np.sqrt(np.linalg.det(J @ np.swapaxes(J, -1, -2))), atol=1e-9)
+    # singular stretched (θ2 = 0) and folded (θ2 = π); largest, a·c, at θ2 = ±π/2
+    np.testing.assert_allclose(robot.manipulability(0.3, [0.0, np.pi, -np.pi], 0.0), 0.0, atol=1e-15)
+    np.testing.assert_allclose(robot.manipulability(0.3, [np.pi / 2, -np.pi / 2], 0.0), robot.a * robot.c, rtol=1e-12)
+    # at the singularity J loses a rank: no joint speed moves the end effector along the stretched arm
+    Js = robot.jacobian(0.4, 0.0, 0.0)
+    assert np.linalg.matrix_rank(Js) == 2
+    along = robot.fk(0.4, 0.0, 0.0)[:2] / np.linalg.norm(robot.fk(0.4, 0.0, 0.0)[:2])
+    np.testing.assert_allclose(along @ Js[:2, :2], 0.0, atol=1e-12)
 
 
 def test_homogeneous_transforms_are_rigid(robot):
@@ -413,6 +455,8 @@ KINEMATICS_CALLS = {
     "T1": (lambda r, v: r.T1(v), "theta1"),
     "T3": (lambda r, v: r.T3(v, 0.0, 0.0), "theta1"),
     "link_segments": (lambda r, v: r.link_segments(v, 0.0, 0.0), "theta1"),
+    "jacobian": (lambda r, v: r.jacobian(0.0, v, 0.0), "theta2"),
+    "manipulability": (lambda r, v: r.manipulability(0.0, 0.0, v), "d"),
 }
 
 
