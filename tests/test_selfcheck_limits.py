@@ -559,7 +559,17 @@ def test_a_flood_of_printing_is_cut(capsys):
     assert "more of what your code printed is not shown" in out
 
 
-def test_stop_in_the_caller_stops_the_check_and_the_child(mode, tmp_path):
+@pytest.fixture
+def sigint_raises():
+    """SIGINT raises KeyboardInterrupt, as in a terminal or a Jupyter kernel.  A process that a
+    non-interactive shell starts in the background (``cmd &``, as CI's jobs may be) inherits
+    SIGINT ignored, and Python then leaves it ignored: there no stop can be pressed at all."""
+    old = signal.signal(signal.SIGINT, signal.default_int_handler)
+    yield
+    signal.signal(signal.SIGINT, old)
+
+
+def test_stop_in_the_caller_stops_the_check_and_the_child(mode, tmp_path, sigint_raises):
     pidfile, log = _pid_logger(tmp_path)
 
     def student(*a):
