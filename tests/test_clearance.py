@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from scara_lib import Box, load_robot, load_scene, plan
-from scara_lib.collision.clearance import (MOVING_LINKS, as_box_arrays, configuration_clearance,
+from scara_lib.collision.clearance import (MOVING_LINKS, as_box_arrays, configuration_clearance, cspace_slice,
                                            min_clearance_over_boxes, moving_link_segments, point_box_distance,
                                            segment_box_distance, signed_segment_box_distance)
 from scara_lib.collision.motion import max_point_speed, samples_needed, verify_motion
@@ -275,3 +275,78 @@ def test_bad_boxes():
         verify_motion(load_robot("cobra600"), [((0, 0, 0), (1, 1, 1))], [[0, 0, 0]])
     with pytest.raises(ValueError, match="boxes"):
         as_box_arrays(3)
+
+
+# ---------------------------------------------------------------- the (θ1, θ2) slice of configuration space
+@pytest.mark.parametrize("scene_name, d", [("fig15_elbow_change", 0.1), ("cobra600_elbow_ring", 0.05)])
+def test_the_cspace_slice_is_dense_sampling_of_the_arm_at_every_grid_point(scene_name, d):
+    """Oracle: each link's axis from the robot's frames (``Scara.link_segments``), 801 points
+    along it, and the plain point-to-box distance: its minimum minus the radius is at least
+    the exact clearance and at most half a point spacing above it."""
+    scene = load_scene(scene_name)
+    robot = load_robot(scene.robot)
+    cs = cspace_slice(robot, scene, d, n1=41, n2=37)
+    assert cs.theta1.shape == (41,) and cs.theta2.shape == (37,) and cs.clearance.shape == (41, 37)
+    assert (cs.theta1[0], cs.theta1[-1]) == robot.theta1_limits and (cs.theta2[0], cs.theta2[-1]) == robot.theta2_limits
+    assert cs.obstacle.any() and (~cs.obstacle).any()
+    lo = np.array([b.lo for b in scene.obstacles])
+    hi = np.array([b.hi for b in scene.obstacles])
+    rng = np.random.default_rng(5)
+    for i, j in zip(rng.integers(0, 41, 60), rng.integers(0, 37, 60)):
+        segs = robot.link_segments(cs.theta1[i], cs.theta2[j], d)
+        sampled, spacing = np.inf, 0.0
+        for name in MOVING_LINKS:
+            p0, p1, r = segs[name]
+            P = _dense_points(np.asarray(p0, float), np.asarray(p1, float), 801)          # (801, 3)
+            gap = np.maximum(np.maximum(lo[None] - P[:, None], P[:, None] - hi[None]), 0.0)  # (801, B, 3)
+            inside = np.max(np.maximum(lo[None] - P[:, None], P[:, None] - hi[None]), axis=-1)
+            phi = np.where(np.linalg.norm(gap, axis=-1) > 0, np.linalg.norm(gap, axis=-1), inside)
+            sampled = min(sampled, float(phi.min()) - r)
+            spacing = max(spacing, float(np.linalg.norm(np.subtract(p1, p0))) / 800)
+        exact = cs.clearance[i, j]
+        assert exact <= sampled + 1e-12 and sampled - exact <= spacing / 2 + 1e-12, (i, j, exact, sampled)
+
+
+def test_the_cspace_slice_puts_theta1_on_rows_and_theta2_on_columns():
+    scene = load_scene("fig15_elbow_change")
+    robot = load_robot(scene.robot)
+    cs = cspace_slice(robot, scene, 0.2, n1=7, n2=5)
+    for i, j in [(0, 4), (6, 0), (3, 2)]:
+        one = configuration_clearance(robot, scene, cs.theta1[i], cs.theta2[j], 0.2)
+        assert (cs.clearance[i, j], cs.link[i, j], cs.box[i, j]) == (one.clearance, one.link, one.box)
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    (dict(d=0.5), r"^d must be within the robot's stroke \[0, 0\.3\] m, got 0\.5"),
+    (dict(d="x"), "^d must"),
+    (dict(d=0.1, n1=1), "^n1 must be an integer from 2 to 2001, got 1"),
+    (dict(d=0.1, n2=10 ** 6), "^n2 must be an integer from 2 to 2001"),
+    (dict(d=0.1, n2=2.5), "^n2 must be an integer"),
+])
+def test_the_cspace_slice_refuses_bad_arguments(kwargs, match):
+    scene = load_scene("fig15_elbow_change")
+    with pytest.raises(ValueError, match=match):        # InputError is a ValueError
+        cspace_slice(load_robot(scene.robot), scene, **kwargs)
+
+
+def test_draw_cspace_draws_the_slice_and_the_paths():
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from scara_lib.plotting import draw_cspace
+    scene = load_scene("fig15_elbow_change")
+    robot = load_robot(scene.robot)
+    cs = cspace_slice(robot, scene, scene.start[2], n1=31, n2=31)
+    res = plan(robot, scene, safe=True)
+    fig, ax = plt.subplots()
+    try:
+        artists = draw_cspace(cs, ax=ax, paths={"safe dual grid": res}, start=scene.start, goal=res.joints[-1])
+        image = artists[0].get_array()
+        assert image.shape == (31, 31, 4)
+        assert np.array_equal(image[..., 3] > 0, cs.obstacle.T)          # θ2 up, θ1 across
+        (line,) = [a for a in artists if getattr(a, "get_label", lambda: "")() == "safe dual grid"]
+        np.testing.assert_allclose(line.get_xydata(), np.degrees(res.joints[:, :2]))
+        labels = [t.get_text() for t in ax.get_legend().get_texts()]
+        assert "start" in labels and "goal" in labels and any(lb.startswith("C-obstacle at d = ") for lb in labels)
+    finally:
+        plt.close(fig)

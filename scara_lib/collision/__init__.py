@@ -8,7 +8,8 @@
                and the one certifier of straight joint motions (:func:`certify_motions`)
 ``swept``      the safe planners' masks: states and moves that keep a margin
 """
-from .clearance import (MOVING_LINKS, ConfigurationClearance, arm_clearance, configuration_clearance, gap_z,
+from .clearance import (MOVING_LINKS, ConfigurationClearance, CSpaceSlice, arm_clearance, configuration_clearance,
+                        cspace_slice, gap_z,
                         min_clearance_over_boxes, moving_link_segments, point_box_distance, quill_span,
                         rect_distance, segment_box_distance, signed_segment_box_distance, vertical_clearance)
 from .cells import TOUCH, Occupancy, cell_masks, inside_matrix, link_cells, link_occupancy, node_masks, pose_free
@@ -16,7 +17,8 @@ from .motion import (MAX_SAMPLES, MIN_TOLERANCE, MotionCheck, Worst, certify_mot
                      max_point_speed, samples_needed, verify_motion)
 from .swept import SafeMasks, node_clearance, safe_cell_masks, safe_node_masks
 
-__all__ = ["MOVING_LINKS", "ConfigurationClearance", "arm_clearance", "configuration_clearance", "gap_z",
+__all__ = ["MOVING_LINKS", "ConfigurationClearance", "CSpaceSlice", "arm_clearance", "configuration_clearance",
+           "cspace_slice", "gap_z",
            "min_clearance_over_boxes", "moving_link_segments", "point_box_distance", "quill_span", "rect_distance",
            "segment_box_distance", "signed_segment_box_distance", "vertical_clearance", "TOUCH", "Occupancy",
            "cell_masks", "inside_matrix", "link_cells", "link_occupancy", "node_masks", "pose_free", "MAX_SAMPLES",

@@ -72,7 +72,7 @@ from ..kinematics import Scara, as_robot
 __all__ = ["MOVING_LINKS", "BoxArrays", "ConfigurationClearance", "as_box_arrays", "point_box_distance",
            "segment_box_distance", "signed_segment_box_distance", "min_clearance_over_boxes",
            "configuration_clearance", "moving_link_segments", "quill_span", "rect_distance", "gap_z", "vertical_clearance",
-           "arm_clearance"]
+           "arm_clearance", "CSpaceSlice", "cspace_slice"]
 
 #: the links whose clearance counts, in the order of the ``link`` indices
 #: returned here (the fixed ``base`` never moves: an obstacle touching it is a
@@ -442,6 +442,74 @@ def configuration_clearance(robot: Scara, boxes, theta1, theta2, d) -> Configura
             link = np.where(better, j, link)
             box = np.where(better, k, box)
     return ConfigurationClearance(best, link, box)
+
+
+class CSpaceSlice(NamedTuple):
+    """The (θ1, θ2) plane of configuration space at one quill stroke ``d`` (:func:`cspace_slice`).
+
+    ``theta1`` (n1,) and ``theta2`` (n2,) radians, the axes; ``d`` metres; ``clearance``,
+    ``link``, ``box`` (n1, n2): :func:`configuration_clearance` of configuration
+    ``(theta1[i], theta2[j], d)`` at ``[i, j]``.  The C-obstacles are where
+    ``clearance < 0``.
+    """
+
+    theta1: np.ndarray
+    theta2: np.ndarray
+    d: float
+    clearance: np.ndarray
+    link: np.ndarray
+    box: np.ndarray
+
+    @property
+    def obstacle(self) -> np.ndarray:
+        """(n1, n2) bool: the configurations whose arm overlaps a box (the C-obstacles)."""
+        return self.clearance < 0
+
+
+def cspace_slice(robot: Scara, boxes, d, *, n1: int = 181, n2: int = 181) -> CSpaceSlice:
+    """The configuration space of the arm in the (θ1, θ2) plane at a fixed stroke ``d``.
+
+    Every configuration of an ``n1 × n2`` grid over the joint limits gets its exact
+    clearance (:func:`configuration_clearance`); the C-obstacles (LaValle, *Planning
+    Algorithms*, ch. 4) are the configurations where it is negative.  Elbow solution 1
+    is the half θ2 ≥ 0, solution 2 the half θ2 < 0; the line θ2 = 0 is the singular,
+    stretched arm (``det J = 0``, :meth:`Scara.jacobian`).
+
+    Parameters
+    ----------
+    robot : Scara
+    boxes : Scene, sequence of Box, (lo, hi) arrays or BoxArrays
+    d : float
+        The quill stroke, metres, within ``robot.d_limits``.
+    n1, n2 : int, at least 2
+        Grid points along θ1 and θ2 (the limits are the first and last).
+
+    Returns
+    -------
+    CSpaceSlice
+
+    Examples
+    --------
+    >>> from scara_lib import load_robot, load_scene
+    >>> scene = load_scene("fig15_elbow_change")
+    >>> cs = cspace_slice(load_robot(scene.robot), scene, 0.1, n1=61, n2=61)
+    >>> cs.clearance.shape, bool(cs.obstacle.any()), bool((~cs.obstacle).any())
+    ((61, 61), True, True)
+    """
+    robot = as_robot(robot)
+    d = _checks.real(d, "d")
+    lo, hi = robot.d_limits
+    if not lo <= d <= hi:
+        raise _checks.InputError(f"d must be within the robot's stroke [{lo:g}, {hi:g}] m, got {d:g}")
+    n1, n2 = _checks.integer(n1, "n1"), _checks.integer(n2, "n2")
+    for name, n in (("n1", n1), ("n2", n2)):
+        if not 2 <= n <= 2001:
+            raise _checks.InputError(f"{name} must be an integer from 2 to 2001, got {n}")
+    theta1 = np.linspace(*robot.theta1_limits, n1)
+    theta2 = np.linspace(*robot.theta2_limits, n2)
+    cc = configuration_clearance(robot, boxes, theta1[:, None], theta2[None, :], d)
+    shape = (n1, n2)
+    return CSpaceSlice(theta1, theta2, d, *(np.broadcast_to(a, shape).copy() for a in cc))
 
 
 # ---------------------------------------------------------------- the SCARA's structure

@@ -18,6 +18,8 @@ draw_swing_excursion    along that move: the end effector's distance from its ce
 draw_segment_clearance  certified clearance per path segment, several plans, zero and margin lines
 draw_joint_steps        max |Δθ1|, |Δθ2| of every path segment as bars (degrees)
 draw_worst_top          a plan from above with the arm drawn at its worst configuration
+draw_cspace             the (θ1, θ2) plane at one stroke d: C-obstacles, both elbow halves, the
+                        crossover band, the singular line θ2 = 0, and paths drawn in it
 
 Colours are the course palette (:mod:`scara_lib.plotting.palette`): the arm blue
 (solution 1) or vermillion (solution 2), boxes a light tint of the obstacle grey
@@ -39,7 +41,7 @@ from .robot import draw_boxes_top, draw_robot_top
 
 __all__ = ["draw_link_in_box_top", "draw_link_in_box_side", "draw_elbow_swing", "draw_swing_excursion",
            "draw_segment_clearance",
-           "draw_joint_steps", "draw_worst_top"]
+           "draw_joint_steps", "draw_worst_top", "draw_cspace"]
 
 #: colours: the grid's obstacle cells, the link's occupied cells, the worst link / a collision
 OBSTACLE_CELL_COLOR, LINK_CELL_COLOR, WORST_COLOR = _PAL.OBSTACLE, _PAL.FREE, _PAL.WARN
@@ -423,4 +425,61 @@ def draw_worst_top(result, *, robot, obstacles, ax=None, title=None):
         artists.append(ln)
     if title:
         ax.set_title(title, fontsize=9)
+    return artists
+
+
+def draw_cspace(cs, *, ax=None, paths=None, start=None, goal=None, band_deg=10.0):
+    """The (θ1, θ2) plane of a :class:`~scara_lib.collision.CSpaceSlice`, in degrees.
+
+    The C-obstacles (clearance < 0) in the obstacle grey; the crossover band (θ2 within
+    ``band_deg`` of 0°) tinted green; the singular line θ2 = 0 (the stretched arm)
+    dashed.  Elbow solution 1 is the upper half (θ2 ≥ 0), solution 2 the lower one.
+
+    Parameters
+    ----------
+    cs : CSpaceSlice
+    paths : dict label -> result or (N, 3) joints, optional
+        Each drawn as its (θ1, θ2), one colour each.  A path's d may change along it:
+        the slice shows the C-obstacles at ``cs.d`` only (the title says so).
+    start, goal : (θ1, θ2, d), optional
+        Drawn as a black dot and a yellow star.
+
+    Returns
+    -------
+    list of artists
+    """
+    ax = axes_2d(ax, figsize=(7.0, 5.6))
+    t1, t2 = np.degrees(cs.theta1), np.degrees(cs.theta2)
+    # pixel edges half a step beyond the first and last grid point, so each pixel is centred on its point
+    h1, h2 = (t1[1] - t1[0]) / 2, (t2[1] - t2[0]) / 2
+    rgba = np.zeros(cs.obstacle.T.shape + (4,))
+    rgba[cs.obstacle.T] = _PAL.region_colour(_PAL.OBSTACLE, 0.8)[:3] + (1.0,)
+    artists = [ax.imshow(rgba, origin="lower", extent=(t1[0] - h1, t1[-1] + h1, t2[0] - h2, t2[-1] + h2),
+                         aspect="auto", interpolation="nearest", zorder=1)]
+    artists.append(ax.axhspan(-band_deg, band_deg, color=_PAL.region_colour(_PAL.CROSSOVER, 0.3), zorder=0,
+                              label=f"crossover band (θ2 within ±{band_deg:g}° of 0°)"))
+    artists.append(ax.axhline(0.0, color="k", ls="--", lw=1.0, zorder=2, label="θ2 = 0: singular (stretched arm)"))
+    artists.append(ax.add_patch(Rectangle((0, 0), 0, 0, color=_PAL.region_colour(_PAL.OBSTACLE, 0.8),
+                                          label=f"C-obstacle at d = {cs.d:.3f} m")))
+    colours = [_PAL.PATH, _PAL.ELBOW1, _PAL.WARN, "k", _PAL.WAVE]
+    for i, (label, path) in enumerate((paths or {}).items()):
+        q = np.asarray(getattr(path, "joints", path), dtype=float)
+        if q.ndim != 2 or len(q) == 0:
+            continue
+        (ln,) = ax.plot(np.degrees(q[:, 0]), np.degrees(q[:, 1]), color=colours[i % len(colours)], lw=2.0,
+                        zorder=3, label=label)
+        artists.append(ln)
+    if start is not None:
+        artists += ax.plot(np.degrees(start[0]), np.degrees(start[1]), "o", color=_PAL.START, ms=8, zorder=4,
+                           label="start")
+    if goal is not None:
+        artists += ax.plot(np.degrees(goal[0]), np.degrees(goal[1]), "*", color=_PAL.GOAL, mec="k", ms=14,
+                           zorder=4, label="goal")
+    ax.text(0.01, 0.99, "elbow solution 1 (θ2 ≥ 0)", transform=ax.transAxes, va="top", fontsize=8)
+    ax.text(0.01, 0.01, "elbow solution 2 (θ2 < 0)", transform=ax.transAxes, va="bottom", fontsize=8)
+    ax.set_xlim(t1[0] - h1, t1[-1] + h1)
+    ax.set_ylim(t2[0] - h2, t2[-1] + h2)
+    ax.set_xlabel("θ1 (°)")
+    ax.set_ylabel("θ2 (°)")
+    artists.append(ax.legend(loc="upper right", fontsize=7, framealpha=0.9))
     return artists
