@@ -10,9 +10,11 @@ Flood Fill Algorithm*, one module per idea:
 ``floodfill``   flood fill in 2-D / 3-D with a robot footprint (Figs. 1-6, 13); ``worlds`` its worlds
 ``search``      the searches every planner shares: the level-by-level fill, the walk back, Dijkstra/A*
 ``collision``   what touches what: the paper's cell rule, exact clearance, the executed motion, safe masks
-``planners``    the dual grid (:func:`plan`, Steps 1-7), the joint grid, the metric search; one result type
+``planners``    the dual grid (:func:`plan`, Steps 1-7), the joint grid, the metric search, RRT-Connect and PRM;
+                one result type
 ``literal``     the paper's algorithms written literally, one file each: the oracles of the fast code
-``smoothing``   shortcuts of a path, each certified; ``timing`` the time of every waypoint
+``smoothing``   shortcuts of a path, each certified; ``timing`` the time of every waypoint, blends
+                through via points, straight lines of the tool
 ``plotting``    drawings (never plan); ``widgets`` wire the two together; ``exercises`` the self-checks
 ``show``        what the notebooks show: regions of the library's code, sentences computed from outputs
 ``budget``      the memory a plan needs; ``resources`` where the bundled data files are
@@ -27,10 +29,11 @@ from .grid import JointGrid, Workspace, WorkspaceGrid, discretize
 from .floodfill import FloodFillResult, WallMaze, flood_fill, markable_mask, wall_flood_fill
 from .worlds import load_maze, load_world
 from .collision import MotionCheck, certify_segments, verify_motion
-from .planners import (JointPlanResult, MetricPlanResult, PathResult, PlanResult, Unreached, plan,
-                       plan_joint_space, plan_metric)
+from .planners import (JointPlanResult, MetricPlanResult, PathResult, PlanResult, SamplingPlanResult, Unreached,
+                       plan, plan_joint_space, plan_metric, plan_sampling)
 from .smoothing import ShortcutResult, shortcut
-from .timing import TimedPath, joint_trajectory, time_parameterize
+from .timing import (BlendedPath, TimedPath, TrajectoryCheck, blend_via_points, cartesian_line, joint_trajectory,
+                     line_deviation, time_parameterize, verify_trajectory)
 from .literal.floodfill import flood_fill_literal
 from . import symbolic
 

@@ -335,8 +335,9 @@ CHECKERS = {
 def test_the_table_names_every_checker_and_wrong_solution(nb, wrong):
     from scara_lib.exercises import nb06_real_arm         # notebook 06's: tests/test_exercises_06.py
     from scara_lib.exercises import nb07_beyond           # notebook 07's: tests/test_course_07.py
+    from scara_lib.exercises import nb07_rrt              # notebook 07's RRT step: tests/test_exercises_rrt.py
     checkers = {n for n in ex.__all__ if n.startswith("check_")} - set(nb06_real_arm.__all__)
-    checkers -= set(nb07_beyond.__all__)
+    checkers -= set(nb07_beyond.__all__) | set(nb07_rrt.__all__)
     checkers -= {"check_dual_fill"}                        # exercise 05-3's: tests/test_course_05.py
     assert set(CHECKERS) | {"check_elbow_goal"} == checkers
     for name, (right, wrongs) in CHECKERS.items():

@@ -1,8 +1,12 @@
 """Drawings of the workspace matrices and planned paths (scara_lib.plotting.planner),
 the occupancy module, the planner / cell widgets and the paper's scenes."""
+import base64
+import io
 import math
+import re
 
 import matplotlib
+import matplotlib.text
 
 matplotlib.use("Agg")
 
@@ -14,8 +18,10 @@ from matplotlib.artist import Artist  # noqa: E402
 
 from scara_lib import load_robot, load_scene, plan  # noqa: E402
 from scara_lib.collision import link_occupancy  # noqa: E402
-from scara_lib.plotting import (PALETTES, animate_path, draw_joint_trajectory,  # noqa: E402
-                                draw_matrices_fig12, draw_occupied_cells, draw_path_3d, draw_path_top)
+from matplotlib.colors import same_color  # noqa: E402
+from scara_lib.plotting import (PALETTES, animate_motion, animate_path, draw_joint_trajectory,  # noqa: E402
+                                draw_matrices_fig12, draw_occupied_cells, draw_path_3d, draw_path_top,
+                                label_boxes_top)
 from scara_lib.literal.cells import cell_is_free  # noqa: E402
 from scara_lib.widgets import cell_widget, planner_text, planner_widget  # noqa: E402
 
@@ -85,13 +91,153 @@ def test_joint_trajectory_marks_switch(fig15):
     assert len(vlines) == res.switches == 1
 
 
+def _jshtml_frames(html):
+    """The PNG frames embedded in a to_jshtml player, decoded (independently of matplotlib's writer)."""
+    from PIL import Image
+    found = re.findall(r'frames\[\d+\] = "data:image/png;base64,(.*?)"', html, flags=re.S)
+    return [Image.open(io.BytesIO(base64.b64decode(f.replace("\\\n", "")))) for f in found]
+
+
 def test_animation(fig15):
     robot, scene, res = fig15
     anim = animate_path(robot, scene, res, max_frames=4)
     assert isinstance(anim, FuncAnimation)
     frames = list(anim._iter_gen())
-    assert len(frames) <= 4 and frames[0] == 0 and frames[-1] == len(res.waypoints) - 1
-    assert len(anim.to_jshtml()) < 400_000                # small enough for a stored notebook
+    assert len(frames) == 4
+    titles = [anim.show_frame(k)._suptitle.get_text() for k in range(4)]
+    n = len(res.waypoints)
+    assert titles[0].startswith(f"waypoint 0/{n - 1}: elbow solution 1") and titles[-1].startswith(f"waypoint {n - 1}/")
+    html = anim.to_jshtml()
+    pngs = _jshtml_frames(html)
+    assert len(pngs) == 4
+    # readable frames: at least 800 pixels wide, as big as the figure says
+    assert all(im.size[0] >= 800 and im.size == (840, 400) for im in pngs)
+    assert len(html) < 400_000                # small enough for a stored notebook (palette PNGs)
+    with pytest.raises(ValueError, match="frame must be in"):
+        anim.show_frame(4)
+
+
+def test_animation_canvas_and_fonts(fig15):
+    robot, scene, res = fig15
+    fig = animate_path(robot, scene, res, max_frames=3).show_frame(1)
+    fig.canvas.draw()
+    w, h = fig.canvas.get_width_height()
+    assert w >= 800 and (w, h) == (840, 400)
+    ax2, ax3 = fig.axes
+    sizes = [t.get_fontsize() for ax in (ax2, ax3) for t in ax.get_xticklabels() + ax.get_yticklabels()]
+    sizes += [ax2.xaxis.label.get_fontsize(), ax2.yaxis.label.get_fontsize(), fig._suptitle.get_fontsize()]
+    assert sizes and min(sizes) >= 9
+    (legend,) = fig.legends
+    labels = [t.get_text() for t in legend.get_texts()]
+    assert labels[:2] == ["solution 1", "solution 2"] and {"start", "goal", "box"} <= set(labels)
+    # the legend's solution lines are styled like the trails
+    for line, k in zip(legend.get_lines()[:2], (1, 2)):
+        assert same_color(line.get_color(), PALETTES["colorblind"][k][0])
+        assert line.get_linestyle() == {"-": "-", "--": "--"}[PALETTES["colorblind"][k][1]]
+
+
+def _trail_lines(fig):
+    """[(T, xyz (m, 3))] of the trail lines of the animation's 3-D panel, checked against the top view's."""
+    ax2, ax3 = fig.axes
+    top = [ln for ln in ax2.get_lines() if (ln.get_gid() or "").startswith("trail")]
+    side = [ln for ln in ax3.get_lines() if (ln.get_gid() or "").startswith("trail")]
+    assert [ln.get_gid() for ln in top] == [ln.get_gid() for ln in side]
+    out = []
+    for a, b in zip(top, side):
+        xyz = np.array(b.get_data_3d(), float).T
+        assert np.allclose(np.c_[a.get_xdata(), a.get_ydata()], xyz[:, :2])      # the same trail from above
+        assert a.get_linestyle() == b.get_linestyle() and same_color(a.get_color(), b.get_color())
+        out.append((int(a.get_gid().split()[1]), a, xyz))
+    return out
+
+
+def _check_trail(fig, P, elbows, upto, palette="colorblind"):
+    """Every segment j -> j + 1 of the trail P[:upto] is drawn once, in the style of elbows[j]."""
+    pal = PALETTES[palette]
+    drawn = []
+    for T, ln, xyz in _trail_lines(fig):
+        assert same_color(ln.get_color(), pal[T][0]) and ln.get_linestyle() == pal[T][1], T
+        for a, b in zip(xyz[:-1], xyz[1:]):
+            js = np.flatnonzero(np.all(np.isclose(P[:upto - 1], a), axis=1) & np.all(np.isclose(P[1:upto], b), axis=1))
+            js = [j for j in js if j not in drawn]
+            assert js, (a, b)
+            assert elbows[js[0]] == T, (js[0], elbows[js[0]], T)
+            drawn.append(int(js[0]))
+    assert sorted(drawn) == list(range(upto - 1))
+
+
+def test_animation_trail_keeps_each_segments_elbow(fig15):
+    robot, scene, res = fig15
+    assert res.switches == 1                     # solution 1 first, then solution 2
+    anim = animate_path(robot, scene, res, max_frames=6)
+    n = len(res.joints)
+    P = robot.fk(*res.joints.T)
+    fig = anim.show_frame(5)                     # the goal: the whole trail
+    _check_trail(fig, P, res.elbows, n)
+    assert [T for T, _, _ in _trail_lines(fig)] == [1, 2]
+    # the last frame before the elbow change: the trail so far is one blue solid run
+    sw = int(np.flatnonzero(np.diff(res.elbows))[0]) + 1
+    shown = [int(anim.show_frame(k)._suptitle.get_text().split()[1].split("/")[0]) for k in range(6)]
+    k = max(i for i, w in enumerate(shown) if w < sw)
+    assert shown[k] == sw - 1                    # animate_path always shows both sides of a change
+    anim.show_frame(k)
+    _check_trail(fig, P, res.elbows, sw)
+    assert [T for T, _, _ in _trail_lines(fig)] == [1]
+
+
+def test_animate_motion_titles_and_trail():
+    from scara_lib import solution_of, time_parameterize
+    from scara_lib.planners.metric import plan_metric
+    ring = load_scene("cobra600_elbow_ring")
+    cobra = load_robot(ring.robot)
+    timed = time_parameterize(cobra, plan_metric(cobra, ring).joints)
+    anim = animate_motion(cobra, ring, timed, frames=5, trail_samples=60)
+    t = np.linspace(0.0, timed.cycle_time, 5)
+    for k in range(5):
+        title = anim.show_frame(k)._suptitle.get_text()
+        q = timed.sample(t[k:k + 1])[0][0]
+        assert title.startswith(f"t = {t[k]:.2f} s of {timed.cycle_time:.2f} s: elbow solution "
+                                f"{int(solution_of(q[1]))}"), title
+    # the last frame: the whole executed motion as the trail, each piece in its elbow's style
+    tt = np.union1d(np.linspace(0.0, timed.cycle_time, 60), t)
+    qq = timed.sample(tt)[0]
+    elbows = solution_of(qq[:, 1]).astype(int)
+    assert set(elbows) == {1, 2}                 # this motion changes elbow
+    _check_trail(anim.figure, cobra.fk(*qq.T), elbows, len(tt))
+
+
+def test_path_top_writes_each_boxs_z_range(fig15):
+    robot, scene, res = fig15
+    _, ax = plt.subplots(figsize=(6, 6))
+    arts = draw_path_top(res, ax=ax, obstacles=scene.obstacles, robot=robot)
+    texts = sorted(a.get_text() for a in arts if isinstance(a, matplotlib.text.Text) and a.get_text())
+    want = sorted(f"{b.name}, z {b.lo[2]:.2f}–{b.hi[2]:.2f} m" for b in scene.obstacles)
+    assert texts == want
+    _, ax = plt.subplots()
+    arts = draw_path_top(res, ax=ax, obstacles=scene.obstacles, heights=False)
+    assert sorted(a.get_text() for a in arts if isinstance(a, matplotlib.text.Text)) == \
+        sorted(b.name for b in scene.obstacles)
+
+
+def test_label_boxes_top_names_the_range_of_unnamed_boxes_too():
+    from scara_lib.data import Box
+    boxes = [Box((0.3, 0.0, 0.05), (0.4, 0.1, 0.15)), Box((-0.3, 0.0, 0.0), (-0.2, 0.1, 0.3), "tall")]
+    _, ax = plt.subplots()
+    ax.set_xlim(-0.6, 0.6)
+    ax.set_ylim(-0.6, 0.6)
+    texts = [t.get_text() for t in label_boxes_top(ax, boxes)]
+    assert texts == ["z 0.05–0.15 m", "tall, z 0.00–0.30 m"]
+    assert [t.get_text() for t in label_boxes_top(ax, boxes, sep="\n")] == ["z 0.05–0.15 m", "tall\nz 0.00–0.30 m"]
+    assert [t.get_text() for t in label_boxes_top(ax, boxes, heights=False)] == ["tall"]
+
+
+def test_animation_top_view_writes_the_z_ranges(fig15):
+    robot, scene, res = fig15
+    ax2 = animate_path(robot, scene, res, max_frames=2).show_frame(0).axes[0]
+    assert sorted(t.get_text() for t in ax2.texts) == sorted(f"{b.name}\nz {b.lo[2]:.2f}–{b.hi[2]:.2f} m"
+                                                             for b in scene.obstacles)
+    ax2 = animate_path(robot, scene, res, max_frames=2, heights=False).show_frame(0).axes[0]
+    assert sorted(t.get_text() for t in ax2.texts) == sorted(b.name for b in scene.obstacles)
 
 
 # ---------------------------------------------------------------- occupancy = planner's rule

@@ -107,6 +107,42 @@ def test_draw_boxes(scene):
     assert _all_artists(draw_boxes_top(scene.obstacles, ax=ax2))
 
 
+def _z(b):
+    """A box's z range, written out here (not by scara_lib's box_z_text)."""
+    return "z %.2f\u2013%.2f m" % (b.lo[2], b.hi[2])
+
+
+def test_box_z_text_and_the_top_views_labels(scene):
+    from matplotlib.patches import Rectangle
+    from matplotlib.text import Text
+    from scara_lib.data import Box
+    from scara_lib.plotting.robot import box_z_text
+    assert box_z_text(Box((0, 0, 0.05), (1, 1, 0.1234))) == "z 0.05\u20130.12 m"
+    assert box_z_text(Box((0, 0, 0.0), (1, 1, 0.3))) == "z 0.00\u20130.30 m"
+    _, ax = plt.subplots()
+    boxes = list(scene.obstacles) + [Box((-0.5, -0.5, 0.1), (-0.4, -0.4, 0.2))]          # one without a name
+    arts = draw_boxes_top(boxes, ax=ax)
+    rects = [a for a in arts if isinstance(a, Rectangle)]
+    texts = [a.get_text() for a in arts if isinstance(a, Text)]
+    assert len(rects) == len(boxes)
+    assert texts == [f"{b.name}\n{_z(b)}" for b in scene.obstacles] + ["z 0.10\u20130.20 m"]
+    assert [a.get_text() for a in draw_boxes_top(boxes, ax=ax, heights=False) if isinstance(a, Text)] == \
+        [b.name for b in scene.obstacles]
+    assert not [a for a in draw_boxes_top(boxes, ax=ax, labels=False) if isinstance(a, Text)]
+
+
+def test_scene_top_writes_each_boxs_z_range(cobra, scene):
+    from matplotlib.text import Text
+    _, ax = plt.subplots()
+    texts = [a.get_text() for a in plotting.draw_scene_top(cobra, scene, ax=ax) if isinstance(a, Text)]
+    for b in scene.obstacles:
+        assert f"{b.name}\n{_z(b)}" in texts, (b.name, texts)
+    _, ax = plt.subplots()
+    texts = [a.get_text() for a in plotting.draw_scene_top(cobra, scene, ax=ax, heights=False)
+             if isinstance(a, Text)]
+    assert sorted(texts) == sorted(b.name for b in scene.obstacles)
+
+
 def test_draw_scene_equal_aspect(cobra, scene):
     ax = ax3d()
     before = copy.deepcopy(scene)

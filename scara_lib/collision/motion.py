@@ -166,7 +166,7 @@ def samples_needed(robot: Scara, q_a, q_b, tolerance: float) -> np.ndarray:
     return n.astype(np.int64)
 
 
-def _mm(metres: float) -> str:
+def mm_text(metres: float) -> str:
     """Millimetres, with enough digits that a small penetration does not read 0.0."""
     mm = metres * 1e3
     return f"{mm:.1f}" if abs(mm) >= 1 else f"{mm:.2g}"
@@ -267,12 +267,12 @@ class MotionCheck(_checks.ArrayEq):
         if w is None:
             return ("clear: no obstacles" if self.within_limits else "unsafe: no obstacles") + limits
         if w.clearance < 0:
-            return f"collides: {w.link} {_mm(-w.clearance)} mm into {w.obstacle!r} at {w.where}" + limits
+            return f"collides: {w.link} {mm_text(-w.clearance)} mm into {w.obstacle!r} at {w.where}" + limits
         if self.clearance < 0:
-            return (f"not certified: sampled minimum {_mm(w.clearance)} mm ({w.link} to {w.obstacle!r} at "
-                    f"{w.where}) but the bound is {_mm(self.clearance)} mm; lower the tolerance") + limits
+            return (f"not certified: sampled minimum {mm_text(w.clearance)} mm ({w.link} to {w.obstacle!r} at "
+                    f"{w.where}) but the bound is {mm_text(self.clearance)} mm; lower the tolerance") + limits
         head = "clear" if self.within_limits else "unsafe"
-        return f"{head}: {_mm(self.clearance)} mm ({w.link} to {w.obstacle!r} at {w.where})" + limits
+        return f"{head}: {mm_text(self.clearance)} mm ({w.link} to {w.obstacle!r} at {w.where})" + limits
 
 
 def verify_motion(robot: Scara, boxes, joints, *, tolerance: float = 5e-4) -> MotionCheck:

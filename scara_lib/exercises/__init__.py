@@ -1,4 +1,4 @@
-"""Self-checks for the exercises at the end of notebooks 01-05.
+"""Self-checks for the exercises at the end of notebooks 01-07.
 
 Every ``check_...`` function runs a student's function on fixed and seeded random
 cases, compares each answer with the library (the reference), prints a short report
@@ -31,10 +31,12 @@ Checkers per notebook (one module each)
     :func:`check_cell_collision`
 05  :mod:`.nb05_planner`: :func:`check_crossover_band`, :func:`check_elbow_goal`,
     :func:`check_dual_fill`, :func:`check_fewest_switches`
-06  :mod:`.nb06_real_arm`: :func:`check_inflated_radius`, :func:`check_move_is_safe`,
-    :func:`check_lost_goal_scene`
-07  :mod:`.nb07_beyond`: :func:`check_astar_heuristic`, :func:`check_trapezoid_time`,
-    :func:`check_farthest_safe`
+06  :mod:`.nb06_real_arm`: :func:`check_capsule_box_clearance`, :func:`check_sample_count`,
+    :func:`check_replan_inflated` (and the earlier :func:`check_inflated_radius`,
+    :func:`check_move_is_safe`, :func:`check_lost_goal_scene`)
+07  :mod:`.nb07_beyond`: :func:`check_astar_heuristic`, :func:`check_joint_free_mask`,
+    :func:`check_farthest_safe`, :func:`check_synchronised_move`, :func:`check_astar` (and the
+    earlier :func:`check_trapezoid_time`); :mod:`.nb07_rrt`: :func:`check_rrt_extend`
 
 The runner, the report and its formatting are in :mod:`._report`.
 
@@ -56,8 +58,11 @@ from .nb03_kinematics import check_arrival_solution, check_ik_branch, check_T2
 from .nb04_workspace import check_cell_collision, check_cell_to_point, check_point_to_cell
 from .nb05_planner import (check_crossover_band, check_dual_fill, check_elbow_goal, check_fewest_switches,
                            example_dual_fill_problem, example_switch_problem)
-from .nb06_real_arm import check_inflated_radius, check_lost_goal_scene, check_move_is_safe
-from .nb07_beyond import check_astar_heuristic, check_farthest_safe, check_trapezoid_time
+from .nb06_real_arm import (check_capsule_box_clearance, check_inflated_radius, check_lost_goal_scene,
+                            check_move_is_safe, check_replan_inflated, check_sample_count)
+from .nb07_beyond import (check_astar, check_astar_heuristic, check_farthest_safe, check_joint_free_mask,
+                          check_synchronised_move, check_trapezoid_time)
+from .nb07_rrt import check_rrt_extend
 
 __all__ = [
     "CheckReport", "set_time_limit", "time_limit",
@@ -66,7 +71,9 @@ __all__ = [
     "check_arrival_solution", "check_T2", "check_ik_branch",
     "check_cell_to_point", "check_point_to_cell", "check_cell_collision",
     "check_crossover_band", "check_elbow_goal", "check_dual_fill", "check_fewest_switches",
+    "check_capsule_box_clearance", "check_sample_count", "check_replan_inflated",
     "check_inflated_radius", "check_move_is_safe", "check_lost_goal_scene",
-    "check_astar_heuristic", "check_trapezoid_time", "check_farthest_safe",
+    "check_astar_heuristic", "check_joint_free_mask", "check_farthest_safe", "check_synchronised_move",
+    "check_astar", "check_trapezoid_time", "check_rrt_extend",
     "example_world", "example_dual_fill_problem", "example_switch_problem",
 ]

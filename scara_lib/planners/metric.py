@@ -166,7 +166,7 @@ class _LazyMoves:
         return out
 
 
-def _diagonals_cross_seam(dg: DualGrid, moves) -> bool:
+def diagonals_cross_seam(dg: DualGrid, moves) -> bool:
     """True when a move other than a face move may join two states whose θ1 differ by more than π:
     columns compared where both hold a free state (θ1 does not depend on h), and the start's and
     the goal's own configurations with their neighbours."""
@@ -261,7 +261,7 @@ def plan_metric(robot: Scara, scene: Scene, *, method: str = "astar", connectivi
     # the paper's model without a θ1 seam needs no check beyond the free states (a diagonal can
     # cross the seam where no face move does: the two columns of a corner straddle it)
     lazy = _LazyMoves(robot, dg, moves, fg) if len(moves) > 6 and (
-        dg.safe or dg.edges is not None or _diagonals_cross_seam(dg, moves)) else None
+        dg.safe or dg.edges is not None or diagonals_cross_seam(dg, moves)) else None
     out = heap_search(fg, costs=w, switch_cost=float(switch_cost), heuristic=h, allowed=lazy)
     t3 = time.perf_counter()
     expanded = np.array(fg.inner(out.closed))

@@ -51,6 +51,7 @@ class Unreached(enum.Enum):
     GOAL_IN_OBSTACLE = "goal in an obstacle"
     GOAL_COLLIDES = "goal pose collides"
     CUT_OFF = "goal cut off"
+    BUDGET = "sampling budget exhausted"  # a sampling planner stopped; the goal may still be reachable
 
 
 def goal_configurations(robot: Scara, goal) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -10,3 +10,4 @@ from .planner import *  # noqa: F401,F403  (notebooks 04-05: matrices, occupied 
 from .real_arm import *  # noqa: F401,F403  (notebook 06: the real arm against the real boxes)
 from .workspace import *  # noqa: F401,F403  (notebook 04: frame e, the matrix, the test of one cell)
 from . import palette  # noqa: F401  (one colour, one meaning, in every notebook)
+from .trajectory import *  # noqa: F401,F403  (notebook 07: joint speeds, rest-to-rest vs blended; the tool's path)

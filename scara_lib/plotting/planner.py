@@ -11,7 +11,7 @@ draw_matrices_fig12    the two matrices of Fig. 12 (obstacles, start, goal), 3-D
 draw_occupied_cells    the cells the links occupy for one cell and one solution
 draw_path_3d           Fig. 14: the path, solution 1 and solution 2 segments told apart
 draw_path_top          the same path seen from above, with the crossover cells
-label_boxes_top        the boxes' names and heights beside their footprints, not overlapping
+label_boxes_top        the boxes' names and z ranges beside their footprints, not overlapping
 draw_joint_trajectory  θ1, θ2 (degrees) and d against time, elbow changes marked
 animate_path           a FuncAnimation of the arm moving along the path
 
@@ -27,23 +27,32 @@ the crossover band green, step counts the "Blues" map.
 """
 from __future__ import annotations
 
+import base64
+import warnings
+from io import BytesIO
+from pathlib import Path
+from tempfile import TemporaryDirectory
 
 import numpy as np
 import matplotlib.pyplot as plt
-from matplotlib.animation import FuncAnimation
+from matplotlib.animation import FuncAnimation, HTMLWriter
 from matplotlib.cm import ScalarMappable
-from matplotlib.colors import BoundaryNorm, ListedColormap, to_rgb
+from matplotlib.colors import BoundaryNorm, ListedColormap, to_rgb, to_rgba
 from matplotlib.lines import Line2D
+from matplotlib.patches import Patch, Polygon
+from matplotlib.ticker import MaxNLocator
+from PIL import Image
 
 from . import palette as _PAL
 
 from ..kinematics import solution_of
 from ..timing import joint_trajectory
 from .axes import axes_2d, axes_3d, frame0_axes_3d, is_3d, set_equal_3d
-from .robot import draw_boxes_3d, draw_boxes_top, draw_robot, draw_robot_top
+from .robot import box_z_text, draw_boxes_3d, draw_boxes_top, draw_robot, draw_robot_top
 
 __all__ = ["PALETTES", "draw_matrices_fig12", "draw_occupied_cells", "draw_path_3d", "draw_path_top",
-           "draw_joint_trajectory", "animate_path", "animate_motion", "label_boxes_top"]
+           "draw_joint_trajectory", "animate_path", "animate_motion", "label_boxes_top",
+           "ANIMATION_FIGSIZE", "ANIMATION_DPI"]
 
 #: line styles of solution 1 and solution 2 per palette: (colour, linestyle)
 PALETTES = {
@@ -65,17 +74,22 @@ def _wave_cmap(vmax):
     return cmap, norm
 
 
-def label_boxes_top(ax, boxes, *, avoid=(), heights=True, fontsize=8):
-    """Write each box's name (and its top's height) beside its footprint, seen from above.
+def label_boxes_top(ax, boxes, *, avoid=(), heights=True, fontsize=8, sep=", "):
+    """Write each box's name (and its z range) beside its footprint, seen from above.
 
-    Each label goes above, below, right or left of its box (eight places),
-    wherever it covers the fewest other labels, boxes and ``avoid`` points
-    ((n, 2): the first one, e.g. the goal, never if it can; the others, e.g.
-    the path, as few as it can).  Call it after the axes' limits are set.
+    With ``heights`` a label reads ``"block A, z 0.00–0.25 m"`` (:func:`box_z_text`;
+    a box without a name gets its z range alone): seen from above an arm drawn
+    across a box may pass over it, and the range says whether it can.  Without
+    ``heights``, the name alone (boxes without a name get no label).  Each label
+    goes above, below, right or left of its box (eight places), wherever it covers
+    the fewest other labels, boxes and ``avoid`` points ((n, 2): the first one,
+    e.g. the goal, never if it can; the others, e.g. the path, as few as it can).
+    ``sep`` goes between the name and the range (``"\\n"``: two lines, a narrower
+    label).  Call it after the axes' limits are set.
 
     Returns
     -------
-    list of artists
+    list of artists (one Text per labelled box, in the boxes' order)
     """
     ax.apply_aspect()
     (x0, x1), (y0, y1) = ax.get_xlim(), ax.get_ylim()
@@ -91,11 +105,12 @@ def label_boxes_top(ax, boxes, *, avoid=(), heights=True, fontsize=8):
         return max(0.0, min(a[2], b[2]) - max(a[0], b[0])) * max(0.0, min(a[3], b[3]) - max(a[1], b[1]))
 
     for i, b in enumerate(boxes):
-        name = getattr(b, "name", "")
-        if not name:
+        name = getattr(b, "name", "") or ""
+        text = sep.join(t for t in (name, box_z_text(b) if heights else "") if t)
+        if not text:
             continue
-        text = f"{name}, top {b.hi[2]:.2f} m" if heights else name
-        w, h = 0.56 * px * len(text) * sx, 1.25 * px * sy
+        lines = text.split("\n")
+        w, h = 0.56 * px * max(map(len, lines)) * sx, 1.25 * px * len(lines) * sy
         lo, hi = b.lo, b.hi
         cx, cy, g = (lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, 0.008
         cands = [(cx - w / 2, hi[1] + g, "center", "bottom"), (cx - w / 2, lo[1] - g - h, "center", "top"),
@@ -410,16 +425,16 @@ def draw_path_3d(result, *, ax=None, palette="colorblind", obstacles=None, robot
 
 
 def draw_path_top(result, *, ax=None, palette="colorblind", obstacles=None, robot=None, show_cross=True,
-                  lw=2.5, legend=True, labels=True):
+                  lw=2.5, legend=True, labels=True, heights=True):
     """The planned path seen from above (x0-y0), like :func:`draw_path_3d`.
 
     With ``show_cross`` the columns of the crossover band (``result.cross``:
     both matrices linked, the elbow can change there) are small green dots;
     with ``robot`` the arm at the start (light grey, ``GHOST``) and at the goal
     (a light tint of its solution's colour) are drawn from above, and the reach
-    circle.  Boxes are dark grey and labelled with their name and the height
-    of their top (``labels``): seen from above, a link drawn across a box may
-    pass above it.
+    circle.  Boxes are dark grey and labelled (``labels``) with their name and,
+    with ``heights``, their z range (e.g. ``"block A, z 0.00–0.25 m"``): seen
+    from above, a link drawn across a box may pass above it.
 
     Returns
     -------
@@ -476,7 +491,7 @@ def draw_path_top(result, *, ax=None, palette="colorblind", obstacles=None, robo
             for q in (result.joints[0], result.joints[-1]):          # the start and goal poses drawn
                 for p0, p1, _ in robot.link_segments(*q).values():
                     avoid += list((np.asarray(p0) + t * (np.asarray(p1) - np.asarray(p0)))[:, :2])
-        artists += label_boxes_top(ax, obstacles, avoid=np.array(avoid))
+        artists += label_boxes_top(ax, obstacles, avoid=np.array(avoid), heights=heights)
     if legend:
         h = _path_handles(pal, result)
         if show_cross:
@@ -536,17 +551,30 @@ def draw_joint_trajectory(result, *, axes=None, step_time=1.0, palette="colorbli
 
 
 # ---------------------------------------------------------------- animation
-def animate_path(robot, scene, result, *, interval=150, max_frames=30, figsize=(7.0, 3.0), dpi=60,
-                 palette="colorblind"):
+#: the size of an animation's frames: 840 × 400 pixels (inches × dots per inch), text of 9 points and more
+ANIMATION_FIGSIZE, ANIMATION_DPI = (8.4, 4.0), 100
+#: font sizes (points) of the animations: ticks and axis labels, the frame's title
+_ANIM_FONT, _ANIM_TITLE_FONT = 9, 11
+
+
+def animate_path(robot, scene, result, *, interval=150, max_frames=30, figsize=ANIMATION_FIGSIZE, dpi=ANIMATION_DPI,
+                 palette="colorblind", heights=True):
     """The arm moving along a planned path, waypoint by waypoint: top view and 3-D side by side.
 
     At most ``max_frames`` waypoints are shown (evenly spaced, the start,
-    the goal and every elbow change always included).  The figure is closed
-    before returning, so only the animation is displayed.
+    the goal and every elbow change always included), each frame titled
+    ``"waypoint i/n: elbow solution k, end effector at z = .. m"``.  The trail
+    behind the arm is drawn segment by segment in the style of the elbow that
+    segment used (solution 1 blue solid, solution 2 vermillion dashed, see
+    ``palette``), the whole path ahead light grey; with ``heights`` each box's
+    z range is written beside it in the top view.  One legend, under both
+    panels.  The frames are ``figsize × dpi`` pixels (default 840 × 400).  The
+    figure is closed before returning, so only the animation is displayed.
 
     Returns
     -------
-    matplotlib.animation.FuncAnimation
+    PathAnimation
+        A ``FuncAnimation`` (its ``to_jshtml`` stores compact palette PNG frames).
     """
     if not result.reached or len(result.joints) == 0:
         raise ValueError("animate_path needs a plan that reached its goal")
@@ -562,64 +590,208 @@ def animate_path(robot, scene, result, *, interval=150, max_frames=30, figsize=(
         if not drop:
             break
         frames.remove(drop[len(drop) // 2])
-    titles = [f"waypoint {i}/{n - 1}" for i in range(n)]
-    return _animate(robot, scene, result.joints, result.elbows, frames, titles, interval=interval, figsize=figsize,
-                    dpi=dpi, palette=palette)
+    joints = np.asarray(result.joints, float)
+    elbows = np.asarray(result.elbows).astype(np.int64)
+    titles = [f"waypoint {i}/{n - 1}" for i in frames]
+    return _animate(robot, scene, joints[frames], elbows[frames], titles, joints, elbows,
+                    [i + 1 for i in frames], interval=interval, figsize=figsize, dpi=dpi, palette=palette,
+                    heights=heights)
 
 
-def animate_motion(robot, scene, timed, *, frames=30, interval=150, figsize=(7.0, 3.0), dpi=60,
-                   palette="colorblind"):
+def animate_motion(robot, scene, timed, *, frames=30, interval=150, figsize=ANIMATION_FIGSIZE, dpi=ANIMATION_DPI,
+                   palette="colorblind", heights=True, trail_samples=400):
     """The arm moving along a timed path (:func:`scara_lib.time_parameterize`), at ``frames`` evenly
-    spaced instants, each frame titled by its time.
+    spaced instants, each frame titled by its time (``"t = 1.25 s of 3.40 s: ..."``).
+
+    The trail is the executed motion itself (``trail_samples`` instants over the
+    cycle, plus the frames' own), each piece in the style of the elbow it is in
+    (:func:`scara_lib.solution_of` of its θ2): blue solid for solution 1,
+    vermillion dashed for solution 2.  Otherwise like :func:`animate_path`.
 
     Returns
     -------
-    matplotlib.animation.FuncAnimation
+    PathAnimation
+        A ``FuncAnimation`` (its ``to_jshtml`` stores compact palette PNG frames).
     """
     t = np.linspace(0.0, timed.cycle_time, int(frames))
     q = timed.sample(t)[0]
     elbows = solution_of(q[:, 1]).astype(np.int64)
     titles = [f"t = {v:.2f} s of {timed.cycle_time:.2f} s" for v in t]
-    return _animate(robot, scene, q, elbows, list(range(len(t))), titles, interval=interval, figsize=figsize, dpi=dpi,
-                    palette=palette)
+    tt = np.union1d(np.linspace(0.0, timed.cycle_time, max(int(trail_samples), 2)), t)
+    trail = timed.sample(tt)[0]
+    upto = np.searchsorted(tt, t) + 1
+    return _animate(robot, scene, q, elbows, titles, trail, solution_of(trail[:, 1]).astype(np.int64), upto,
+                    interval=interval, figsize=figsize, dpi=dpi, palette=palette, heights=heights)
 
 
-def _animate(robot, scene, joints, elbows, frames, titles, *, interval, figsize, dpi, palette):
-    """The frames of an animation: the arm at ``joints[i]`` for ``i`` in ``frames``, the trail so far."""
+class _PalettePNGWriter(HTMLWriter):
+    """The ``to_jshtml`` writer, with each PNG frame stored as a palette image of at most
+    ``colours`` colours (lossless enough for line drawings, about a quarter of the bytes)."""
+
+    colours = 128
+
+    def grab_frame(self, **savefig_kwargs):
+        if not self.embed_frames or self.frame_format != "png":
+            return super().grab_frame(**savefig_kwargs)
+        if self._hit_limit:
+            return
+        buf = BytesIO()
+        self.fig.savefig(buf, format="png", dpi=self.dpi, **savefig_kwargs)
+        img = Image.open(BytesIO(buf.getvalue())).convert("RGB")
+        out = BytesIO()
+        img.quantize(self.colours, method=Image.Quantize.FASTOCTREE, dither=Image.Dither.NONE).save(
+            out, format="png", optimize=True)
+        data = base64.encodebytes(out.getvalue()).decode("ascii")
+        self._total_bytes += len(data)
+        if self._total_bytes >= self._bytes_limit:
+            self._hit_limit = True          # like HTMLWriter: this and later frames are dropped
+            warnings.warn(f"the animation reached {self._total_bytes} bytes, over animation.embed_limit: "
+                          "this and further frames are dropped", stacklevel=2)
+        else:
+            self._saved_frames.append(data)
+
+
+class PathAnimation(FuncAnimation):
+    """A :class:`~matplotlib.animation.FuncAnimation` whose :meth:`to_jshtml` stores its PNG frames
+    as palette images (at most 128 colours, no dithering): a quarter of the bytes in a notebook.
+
+    ``figure`` is the figure the frames are drawn on; ``show_frame(k)`` draws frame ``k`` on it
+    (e.g. for a still, ``anim.show_frame(0).savefig(...)``) and returns it.
+    """
+
+    @property
+    def figure(self):
+        """The figure the frames are drawn on."""
+        return self._fig
+
+    def show_frame(self, k):
+        """Draw frame ``k`` (0 to the number of frames - 1) on :attr:`figure`; return the figure."""
+        n = len(self._frame_list)
+        k = int(k)
+        if not 0 <= k < n:
+            raise ValueError(f"frame must be in [0, {n - 1}], got {k}")
+        self._func(self._frame_list[k])
+        self._draw_was_started = True           # a frame was drawn: no "deleted without rendering" warning
+        return self._fig
+
+    def to_jshtml(self, fps=None, embed_frames=True, default_mode=None):
+        """The animation as an HTML player with its frames embedded (like ``FuncAnimation.to_jshtml``)."""
+        if fps is None and hasattr(self, "_interval"):
+            fps = 1000 / self._interval
+        if default_mode is None:
+            default_mode = "loop" if getattr(self, "_repeat", False) else "once"
+        if not hasattr(self, "_html_representation"):
+            with TemporaryDirectory() as tmp:
+                path = Path(tmp, "animation.html")
+                writer = _PalettePNGWriter(fps=fps, embed_frames=embed_frames, default_mode=default_mode)
+                self.save(str(path), writer=writer)
+                self._html_representation = path.read_text()
+        return self._html_representation
+
+
+def _trail_runs(elbows, upto):
+    """Runs of the first ``upto`` trail points with one elbow: ``[(T, a, b)]``, points ``a..b`` inclusive.
+
+    The segment from point j to j + 1 belongs to point j's elbow, so each run
+    reaches on to the first point of the next run (like :func:`_segments`).
+
+    >>> _trail_runs([1, 1, 2, 2, 1], 5)
+    [(1, 0, 2), (2, 2, 4)]
+    >>> _trail_runs([1, 1, 2], 2), _trail_runs([1, 2], 1)
+    ([(1, 0, 1)], [])
+    """
+    T = np.asarray(elbows)[:upto]
+    cuts = np.flatnonzero(np.diff(T) != 0) + 1
+    starts, ends = np.r_[0, cuts], np.r_[cuts, len(T) - 1]
+    return [(int(T[a]), int(a), int(b)) for a, b in zip(starts, ends) if b > a]
+
+
+def _animate(robot, scene, poses, pose_elbows, titles, trail_q, trail_elbows, upto, *, interval, figsize, dpi,
+             palette, heights):
+    """Frame k: the arm at ``poses[k]`` (elbow ``pose_elbows[k]``, title ``titles[k]``), the trail
+    ``trail_q[:upto[k]]`` drawn run by run in the style of each run's elbow (``trail_elbows``)."""
     pal = _palette(palette)
-    Q = robot.fk(*np.asarray(joints).T)
+    poses = np.asarray(poses, float)
+    trail_elbows = np.asarray(trail_elbows)
+    P = robot.fk(*np.asarray(trail_q, float).T)                 # the trail's end-effector points
+    boxes = list(scene.obstacles)
+    goal = np.asarray(scene.goal, float)
     fig = plt.figure(figsize=figsize, dpi=dpi)
     ax2 = fig.add_subplot(1, 2, 1)
     ax3 = fig.add_subplot(1, 2, 2, projection="3d")
+    fig.subplots_adjust(left=0.07, right=0.97, bottom=0.24, top=0.9, wspace=0.05)
     R = robot.reach()[1] + max(c.radius for c in robot.links.values())
     z_top = robot.b + 0.1
+    # the top view: square, around everything it shows (the trail, every pose's links, the boxes, the goal)
+    pts = [P[:, :2], goal[None, :2], np.zeros((1, 2))]
+    for q in poses:
+        for p0, p1, r in robot.link_segments(*q).values():
+            pts.append(np.array([p0[:2], p1[:2]]) + np.array([[-r], [r]]))
+            pts.append(np.array([p0[:2], p1[:2]]) - np.array([[-r], [r]]))
+    for b in boxes:
+        pts.append(np.array([b.lo[:2], b.hi[:2]], float))
+    pts = np.vstack(pts)
+    mid, half = (pts.min(axis=0) + pts.max(axis=0)) / 2, (pts.max(axis=0) - pts.min(axis=0)).max() / 2 + 0.06
+    used = sorted({int(k) for k in trail_elbows} | {int(k) for k in pose_elbows})
+    handles = [Line2D([], [], color=pal[k][0], ls=pal[k][1], lw=2.2, label=f"solution {k}") for k in used]
+    handles += [Line2D([], [], color=_PAL.GHOST, lw=1.5, label="whole path"),
+                Line2D([], [], marker="o", ls="", color=START_COLOR, label="start"),
+                Line2D([], [], marker="*", ls="", ms=12, color=GOAL_COLOR, mec="k", label="goal"),
+                Patch(facecolor=to_rgba(OBSTACLE_COLOR, 0.6), edgecolor="k", hatch="//", label="box")]
+    fig.legend(handles=handles, loc="lower center", ncol=len(handles), fontsize=_ANIM_FONT, frameon=False,
+               handlelength=2.4, columnspacing=1.4, title="arm and trail in the colour of their elbow",
+               title_fontsize=_ANIM_FONT)
+    title = fig.suptitle("", fontsize=_ANIM_TITLE_FONT)
 
-    def draw(i):
+    def draw(k):
         ax2.cla()
         ax3.cla()
-        k = int(elbows[i])
-        col = pal[k][0]
-        draw_boxes_top(scene.obstacles, ax=ax2, color=OBSTACLE_COLOR, alpha=0.6, labels=False)
-        ax2.plot(Q[:, 0], Q[:, 1], color=_PAL.GHOST, lw=1)
-        ax2.plot(Q[: i + 1, 0], Q[: i + 1, 1], color=col, lw=2, ls=pal[k][1])
-        draw_robot_top(robot, *joints[i], ax=ax2, color=col, alpha=0.5)
-        ax2.plot(*scene.goal[:2], "*", color=GOAL_COLOR, mec="k", ms=13, zorder=10)
-        ax2.set_xlim(-R, R)
-        ax2.set_ylim(-R, R)
+        T = int(pose_elbows[k])
+        col, ls = pal[T]
+        q = poses[k]
+        draw_boxes_top(boxes, ax=ax2, color=OBSTACLE_COLOR, alpha=0.6, labels=False)
+        ax2.plot(P[:, 0], P[:, 1], color=_PAL.GHOST, lw=1.5, zorder=3)
+        for Tr, a, b in _trail_runs(trail_elbows, upto[k]):
+            ax2.plot(P[a:b + 1, 0], P[a:b + 1, 1], color=pal[Tr][0], ls=pal[Tr][1], lw=2.2, zorder=7,
+                     gid=f"trail {Tr}")
+        arm = draw_robot_top(robot, *q, ax=ax2, color=col, alpha=0.5)
+        for a_ in arm:
+            if isinstance(a_, Polygon):
+                a_.set_linestyle(ls)
+        ax2.plot(*P[0, :2], "o", color=START_COLOR, ms=7, zorder=10)
+        ax2.plot(*goal[:2], "*", color=GOAL_COLOR, mec="k", ms=14, zorder=10)
+        ax2.set_xlim(mid[0] - half, mid[0] + half)
+        ax2.set_ylim(mid[1] - half, mid[1] + half)
         ax2.set_aspect("equal")
-        ax2.set_title(f"{titles[i]}, solution {k}", fontsize=9)
-        ax2.tick_params(labelsize=7)
-        draw_boxes_3d(scene.obstacles, ax=ax3, color=OBSTACLE_COLOR)
-        draw_robot(robot, *joints[i], ax=ax3, color=col, lw_per_metre=60)
-        ax3.plot(*Q[: i + 1].T, color=col, lw=1.5)
-        ax3.scatter(*scene.goal, s=120, marker="*", c=GOAL_COLOR, edgecolors="k", depthshade=False)
+        ax2.xaxis.set_major_locator(MaxNLocator(5))
+        ax2.yaxis.set_major_locator(MaxNLocator(5))
+        ax2.set_xlabel("x0 (m)", fontsize=_ANIM_FONT, labelpad=1)
+        ax2.set_ylabel("y0 (m)", fontsize=_ANIM_FONT, labelpad=1)
+        ax2.tick_params(labelsize=_ANIM_FONT)
+        if boxes:
+            label_boxes_top(ax2, boxes, avoid=np.vstack([goal[:2], P[:, :2]]), heights=heights,
+                            fontsize=_ANIM_FONT, sep="\n")
+        draw_boxes_3d(boxes, ax=ax3, color=OBSTACLE_COLOR)
+        draw_robot(robot, *q, ax=ax3, color=col, lw_per_metre=60)
+        ax3.plot(*P.T, color=_PAL.GHOST, lw=1.2)
+        for Tr, a, b in _trail_runs(trail_elbows, upto[k]):
+            ax3.plot(*P[a:b + 1].T, color=pal[Tr][0], ls=pal[Tr][1], lw=1.8, gid=f"trail {Tr}")
+        ax3.scatter(*P[0], s=40, marker="o", c=START_COLOR, depthshade=False)
+        ax3.scatter(*goal, s=130, marker="*", c=GOAL_COLOR, edgecolors="k", depthshade=False)
         set_equal_3d(ax3, (-R, -R, 0.0), (R, R, z_top))
+        ax3.set_box_aspect((2 * R, 2 * R, z_top), zoom=1.05)
         ax3.set_proj_type("ortho")
         ax3.view_init(elev=25, azim=-55)
-        ax3.tick_params(labelsize=6)
+        ax3.tick_params(labelsize=_ANIM_FONT, pad=0)
+        for axis in (ax3.xaxis, ax3.yaxis, ax3.zaxis):
+            axis.set_major_locator(MaxNLocator(3))
+        for name in ("x", "y", "z"):
+            getattr(ax3, f"set_{name}label")(f"{name}0 (m)", fontsize=_ANIM_FONT, labelpad=2)
+        z = robot.fk(*q)[2]
+        title.set_text(f"{titles[k]}: elbow solution {T}, end effector at z = {z:.2f} m")
         return []
 
-    fig.tight_layout()
-    anim = FuncAnimation(fig, draw, frames=frames, interval=interval, blit=False, repeat=True)
+    anim = PathAnimation(fig, draw, frames=len(poses), interval=interval, blit=False, repeat=True)
+    anim._frame_list = list(range(len(poses)))
     plt.close(fig)
     return anim

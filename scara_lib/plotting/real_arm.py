@@ -20,6 +20,8 @@ draw_joint_steps        max |Δθ1|, |Δθ2| of every path segment as bars (degr
 draw_worst_top          a plan from above with the arm drawn at its worst configuration
 draw_cspace             the (θ1, θ2) plane at one stroke d: C-obstacles, both elbow halves, the
                         crossover band, the singular line θ2 = 0, and paths drawn in it
+draw_cspace_slices      several such planes side by side, at the strokes d where they change
+                        (``cspace_slice_ds``: one per kind, the start's and goal's d)
 
 Colours are the course palette (:mod:`scara_lib.plotting.palette`): the arm blue
 (solution 1) or vermillion (solution 2), boxes a light tint of the obstacle grey
@@ -34,6 +36,7 @@ import numpy as np
 from matplotlib.patches import Polygon, Rectangle
 
 from ..collision.cells import link_cells
+from ..collision.clearance import cspace_slice, quill_span
 from . import palette as _PAL
 from .planner import draw_path_top
 from .axes import axes_2d
@@ -41,7 +44,8 @@ from .robot import draw_boxes_top, draw_robot_top
 
 __all__ = ["draw_link_in_box_top", "draw_link_in_box_side", "draw_elbow_swing", "draw_swing_excursion",
            "draw_segment_clearance",
-           "draw_joint_steps", "draw_worst_top", "draw_cspace"]
+           "draw_joint_steps", "draw_worst_top", "draw_cspace", "draw_cspace_slices", "cspace_slice_ds",
+           "cspace_critical_d"]
 
 #: colours: the grid's obstacle cells, the link's occupied cells, the worst link / a collision
 OBSTACLE_CELL_COLOR, LINK_CELL_COLOR, WORST_COLOR = _PAL.OBSTACLE, _PAL.FREE, _PAL.WARN
@@ -428,7 +432,7 @@ def draw_worst_top(result, *, robot, obstacles, ax=None, title=None):
     return artists
 
 
-def draw_cspace(cs, *, ax=None, paths=None, start=None, goal=None, band_deg=10.0):
+def draw_cspace(cs, *, ax=None, paths=None, start=None, goal=None, band_deg=10.0, near_d=None, legend=True):
     """The (θ1, θ2) plane of a :class:`~scara_lib.collision.CSpaceSlice`, in degrees.
 
     The C-obstacles (clearance < 0) in the obstacle grey; the crossover band (θ2 within
@@ -443,10 +447,16 @@ def draw_cspace(cs, *, ax=None, paths=None, start=None, goal=None, band_deg=10.0
         the slice shows the C-obstacles at ``cs.d`` only (the title says so).
     start, goal : (θ1, θ2, d), optional
         Drawn as a black dot and a yellow star.
+    near_d : float, optional
+        Metres: the waypoints of ``paths`` whose d is within ``near_d`` of ``cs.d`` are
+        drawn as dots (the only ones this slice's C-obstacles are exact for).
+    legend : bool
+        Draw the legend (upper right).
 
     Returns
     -------
-    list of artists
+    list of artists (the image of the C-obstacles first: its array (n2, n1, 4) is
+    opaque exactly where ``cs.obstacle.T``)
     """
     ax = axes_2d(ax, figsize=(7.0, 5.6))
     t1, t2 = np.degrees(cs.theta1), np.degrees(cs.theta2)
@@ -469,6 +479,12 @@ def draw_cspace(cs, *, ax=None, paths=None, start=None, goal=None, band_deg=10.0
         (ln,) = ax.plot(np.degrees(q[:, 0]), np.degrees(q[:, 1]), color=colours[i % len(colours)], lw=2.0,
                         zorder=3, label=label)
         artists.append(ln)
+        if near_d is not None:
+            at = np.abs(q[:, 2] - cs.d) <= float(near_d)
+            if np.any(at):
+                artists += ax.plot(np.degrees(q[at, 0]), np.degrees(q[at, 1]), "o", ms=5, mfc="w",
+                                   mec=colours[i % len(colours)], mew=1.5, zorder=3.5,
+                                   label=f"{label}: waypoints at d = {cs.d:.3f} ± {float(near_d):.3f} m")
     if start is not None:
         artists += ax.plot(np.degrees(start[0]), np.degrees(start[1]), "o", color=_PAL.START, ms=8, zorder=4,
                            label="start")
@@ -481,5 +497,148 @@ def draw_cspace(cs, *, ax=None, paths=None, start=None, goal=None, band_deg=10.0
     ax.set_ylim(t2[0] - h2, t2[-1] + h2)
     ax.set_xlabel("θ1 (°)")
     ax.set_ylabel("θ2 (°)")
-    artists.append(ax.legend(loc="upper right", fontsize=7, framealpha=0.9))
+    if legend:
+        artists.append(ax.legend(loc="upper right", fontsize=7, framealpha=0.9))
+    return artists
+
+
+def cspace_critical_d(robot, boxes):
+    """The strokes d at which the C-obstacles of the (θ1, θ2) plane change their kind, sorted.
+
+    Only the quill (link 3) moves with d: its capsule spans the heights
+    ``z(d) + lo - r`` to ``z(d) + hi + r`` (:func:`scara_lib.collision.clearance.quill_span`,
+    ``z(d) = b - e - d``).  Where its bottom passes a box's top, or its top a box's
+    bottom, that box starts or stops blocking the quill: these are the strokes
+    returned, those within ``robot.d_limits`` (the limits themselves not included).
+
+    Returns
+    -------
+    ndarray (k,), metres
+
+    Examples
+    --------
+    >>> from scara_lib import load_robot, load_scene
+    >>> scene = load_scene("fig15_elbow_change")
+    >>> cspace_critical_d(load_robot(scene.robot), scene.obstacles).round(3).tolist()
+    [0.085, 0.135]
+    """
+    lo_q, hi_q, r = quill_span(robot)
+    z0 = float(robot.z_of_d(0.0))                       # z(d) = z0 - d
+    d_lo, d_hi = robot.d_limits
+    ds = []
+    for b in boxes:
+        ds += [z0 + lo_q - r - float(b.hi[2]), z0 + hi_q + r - float(b.lo[2])]
+    ds = np.unique(np.round([d for d in ds if d_lo < d < d_hi], 12))
+    return ds
+
+
+def cspace_slice_ds(robot, scene, *, start=None, goal=None):
+    """One stroke d per kind of (θ1, θ2) slice, "where d matters", and a label for each.
+
+    The stroke range is cut at :func:`cspace_critical_d`; each piece gets the start's d
+    when it holds it, else the goal's, else its middle.
+
+    Returns
+    -------
+    list of (d, label), sorted by d; labels like ``"start"``, ``"goal"`` or ``""``
+
+    Examples
+    --------
+    >>> from scara_lib import load_robot, load_scene
+    >>> scene = load_scene("fig15_elbow_change")
+    >>> [(round(d, 4), lab) for d, lab in cspace_slice_ds(load_robot(scene.robot), scene)]
+    [(0.0425, ''), (0.1, 'start'), (0.2, 'goal')]
+    """
+    start = scene.start if start is None else start
+    goal_d = float(robot.d_of_z(scene.goal[2])) if goal is None else float(goal[2])
+    d_lo, d_hi = robot.d_limits
+    cuts = [d_lo, *cspace_critical_d(robot, scene.obstacles), d_hi]
+    out = []
+    for a, b in zip(cuts[:-1], cuts[1:]):
+        last = b == d_hi
+        inside = lambda d: a <= d < b or (last and d == b)      # noqa: E731
+        if inside(float(start[2])):
+            out.append((float(start[2]), "start"))
+        elif inside(goal_d):
+            out.append((goal_d, "goal"))
+        else:
+            out.append((float(a + b) / 2, ""))
+    return out
+
+
+def draw_cspace_slices(robot, scene, ds=None, *, axes=None, paths=None, start=None, goal=None, n1=91, n2=91,
+                       band_deg=10.0):
+    """Several (θ1, θ2) slices of configuration space side by side, at the strokes d where it changes.
+
+    Parameters
+    ----------
+    robot : Scara
+    scene : Scene
+    ds : sequence of float, optional
+        The strokes, metres; default :func:`cspace_slice_ds`: one per kind of slice (the
+        quill above or beside each box), the start's and the goal's d where they fall.
+    axes : sequence of 2-D Axes, one per d, optional
+    paths, start, goal : as :func:`draw_cspace` (``start`` defaults to ``scene.start``;
+        ``goal`` to the IK of the goal point, solution of the last waypoint of the first path)
+    n1, n2 : int
+        The grid of each slice (:func:`scara_lib.collision.cspace_slice`).
+
+    Each slice is titled with its d, the height of the quill's lowest point and the
+    boxes whose tops lie above it (those the quill can meet from the side); the
+    waypoints of the paths within 10 mm of that d (or less, half the gap to the next
+    d) are dots; one legend for all, under the figure.
+
+    Returns
+    -------
+    list of artists
+    """
+    import matplotlib.pyplot as plt
+
+    labels = {}
+    if ds is None:
+        chosen = cspace_slice_ds(robot, scene, start=start)
+        ds = [d for d, _ in chosen]
+        labels = {d: lab for d, lab in chosen}
+    ds = [float(d) for d in np.atleast_1d(np.asarray(ds, float))]
+    if not ds:
+        raise ValueError("draw_cspace_slices needs at least one d")
+    made = axes is None
+    if made:
+        _, axes = plt.subplots(1, len(ds), figsize=(4.6 * len(ds), 4.6), squeeze=False)
+    axes = list(np.ravel(axes))
+    if len(axes) != len(ds):
+        raise ValueError(f"draw_cspace_slices needs one axes per d: {len(ds)} d, {len(axes)} axes")
+    start = scene.start if start is None else start
+    if goal is None and paths:
+        first = next(iter(paths.values()))
+        q = np.asarray(getattr(first, "joints", first), float)
+        if q.ndim == 2 and len(q):
+            goal = q[-1]
+    lo_q, _, r = quill_span(robot)
+    near = min(np.diff(sorted(set(ds))).min() / 2 if len(set(ds)) > 1 else 0.01, 0.01)
+    artists = []
+    for k, (ax, d) in enumerate(zip(axes, ds)):
+        cs = cspace_slice(robot, scene, d, n1=n1, n2=n2)
+        artists += draw_cspace(cs, ax=ax, paths=paths, start=start, goal=goal, band_deg=band_deg,
+                               near_d=near, legend=False)
+        bottom = float(robot.z_of_d(d)) + lo_q - r
+        side = [b.name or "box" for b in scene.obstacles if b.hi[2] > bottom]
+        tag = f" ({labels[d]})" if labels.get(d) else ""
+        artists.append(ax.set_title(f"d = {d:.3f} m{tag}: quill down to z = {bottom:.2f} m\n"
+                                    + (f"below the top of {', '.join(side)}" if side else "above every box"),
+                                    fontsize=9))
+    # one legend for all, under the slices (the inline backend's tight bounding box keeps it)
+    seen = {}
+    for ax in axes:
+        for h, lab in zip(*ax.get_legend_handles_labels()):
+            if lab.startswith("C-obstacle"):
+                lab = "C-obstacle (at the slice's d)"
+            elif ": waypoints at d = " in lab:
+                lab = lab.split(": waypoints")[0] + f": waypoints within {1000 * near:.0f} mm of the slice's d"
+            seen.setdefault(lab, h)
+    fig = axes[0].figure
+    if made:
+        fig.tight_layout()
+    artists.append(fig.legend(list(seen.values()), list(seen), loc="upper center", bbox_to_anchor=(0.5, 0.0),
+                              ncol=min(3, len(seen)), fontsize=8, frameon=False))
     return artists

@@ -12,7 +12,8 @@ draw_robot          the arm in 3-D: links as thick lines, joints, end effector, 
 draw_robot_top      the arm seen from above: each capsule's footprint
 draw_boxes_3d       obstacle boxes (frame 0) as translucent 3-D cuboids
                     (``scara_lib.plotting.draw_boxes`` is the 2-D grid version)
-draw_boxes_top      the boxes' footprints seen from above
+draw_boxes_top      the boxes' footprints seen from above, each with its z range
+box_z_text          a box's height range as written on the top views, e.g. "z 0.00–0.15 m"
 draw_scene          Fig. 7/8: robot, obstacles, goal, equal aspect
 draw_scene_top      Fig. 8 seen from above, with the heights written on it
 draw_workspace_top  the region reachable within the joint limits, from above
@@ -39,7 +40,7 @@ from ..kinematics import Elbow, IKReason
 from .axes import axes_2d, axes_3d, frame0_axes_3d, is_3d, stadium
 from .palette import ELBOW1, ELBOW_STYLE, GHOST, GOAL, OBSTACLE, WARN, region_colour
 
-__all__ = ["draw_robot", "draw_robot_top", "draw_boxes_3d", "draw_boxes_top",
+__all__ = ["draw_robot", "draw_robot_top", "draw_boxes_3d", "draw_boxes_top", "box_z_text",
            "draw_scene", "draw_scene_top", "draw_workspace_top", "draw_ik_solutions"]
 
 #: linewidth (points) per metre of capsule radius in the 3-D drawing
@@ -226,26 +227,54 @@ def draw_boxes_3d(boxes, *, ax=None, color=OBSTACLE, alpha=0.3, edgecolor="k", l
     return artists
 
 
-def draw_boxes_top(boxes, *, ax=None, color=OBSTACLE, alpha=0.45, labels=True):
+def box_z_text(box) -> str:
+    """The height range of ``box`` as the top views write it: ``"z 0.00–0.15 m"`` (frame 0, metres).
+
+    Seen from above, an arm drawn across a box's footprint may pass above it: the
+    range tells.
+
+    Examples
+    --------
+    >>> from scara_lib.data import Box
+    >>> box_z_text(Box((0.3, 0.0, 0.0), (0.4, 0.1, 0.15)))
+    'z 0.00–0.15 m'
+    """
+    return f"z {float(box.lo[2]):.2f}–{float(box.hi[2]):.2f} m"
+
+
+def draw_boxes_top(boxes, *, ax=None, color=OBSTACLE, alpha=0.45, labels=True, heights=True):
     """Draw the footprints of obstacle boxes seen from above (dark grey hatched rectangles).
+
+    Parameters
+    ----------
+    boxes : iterable of Box (anything with ``lo``, ``hi`` and optionally ``name``)
+    ax : 2-D Axes, optional
+    labels : bool
+        Write each box's name above it (with ``heights``, on a second line, its z range,
+        :func:`box_z_text`; a box without a name gets its z range alone).
+    heights : bool
+        With ``labels``: write the z ranges too.
 
     Returns
     -------
-    list of artists
+    list of artists (one Rectangle per box, then the labels)
     """
     ax = axes_2d(ax)
     artists = []
+    texts = []
     for b in boxes:
         lo, hi = b.lo, b.hi
         r = Rectangle((lo[0], lo[1]), hi[0] - lo[0], hi[1] - lo[1], facecolor=color, alpha=alpha,
                       edgecolor="k", hatch="//", lw=0.8, zorder=2)
         ax.add_patch(r)
         artists.append(r)
-        if labels and getattr(b, "name", ""):
-            artists.append(ax.text((lo[0] + hi[0]) / 2, hi[1] + 0.01, b.name, fontsize=8,
-                                   ha="center", va="bottom", zorder=10))
+        name = getattr(b, "name", "") or ""
+        text = "\n".join(t for t in (name, box_z_text(b) if heights else "") if t)
+        if labels and text:
+            texts.append(ax.text((lo[0] + hi[0]) / 2, hi[1] + 0.01, text, fontsize=8,
+                                 ha="center", va="bottom", zorder=10))
     ax.autoscale_view()
-    return artists
+    return artists + texts
 
 
 # ---------------------------------------------------------------- Fig. 7 / 8
@@ -336,8 +365,9 @@ def draw_scene_top(robot, scene, *, ax=None, q=None, heights=True):
     positions are exact: the boxes' footprints (dark grey, hatched), the arm's
     capsules at ``q`` (default ``scene.start``) in the colour of its arrival
     solution, the end effector (white ``X``) and the goal (yellow star).  With
-    ``heights`` each box is labelled with its top ``z0`` and the goal and the
-    end effector with their ``z0``, so the third coordinate is read, not guessed.
+    ``heights`` each box is labelled with its z range (:func:`box_z_text`, e.g.
+    ``z 0.00–0.22 m``) and the goal and the end effector with their ``z0``, so the
+    third coordinate is read, not guessed.
 
     Parameters
     ----------
@@ -359,7 +389,7 @@ def draw_scene_top(robot, scene, *, ax=None, q=None, heights=True):
     artists = draw_boxes_top(scene.obstacles, ax=ax, labels=False)
     for b in scene.obstacles:
         name = getattr(b, "name", "") or "box"
-        text = f"{name}\ntop z0 = {b.hi[2]:.2f} m" if heights else name
+        text = f"{name}\n{box_z_text(b)}" if heights else name
         artists.append(ax.text((b.lo[0] + b.hi[0]) / 2, b.hi[1] + 0.012, text, fontsize=8,
                                ha="center", va="bottom", zorder=10))
     arm = draw_robot_top(robot, *q, ax=ax, color=colour, alpha=0.6)
