@@ -72,15 +72,15 @@ def real(value, name: str, *, positive: bool = False, nonneg: bool = False, fini
     except OverflowError:                      # an int of 400 digits
         raise InputError(f"{name} is too large to be a number{unit_text(unit)}: {show(value)}") from None
     if finite and not math.isfinite(v):
-        raise InputError(f"{name} must be a finite number{unit_text(unit)}, got {show(value)}")
+        raise ValueError(f"{name} must be a finite number{unit_text(unit)}, got {show(value)}")
     if math.isnan(v):
-        raise InputError(f"{name} must be a number{unit_text(unit)}, got nan")
+        raise ValueError(f"{name} must be a number{unit_text(unit)}, got nan")
     if positive and not v > 0:
-        raise InputError(f"{name} must be positive{unit_text(unit)}, got {show(value)}")
+        raise ValueError(f"{name} must be positive{unit_text(unit)}, got {show(value)}")
     if nonneg and not v >= 0:
-        raise InputError(f"{name} must not be negative{unit_text(unit)}, got {show(value)}")
+        raise ValueError(f"{name} must not be negative{unit_text(unit)}, got {show(value)}")
     if lo is not None and v < lo or hi is not None and v > hi:
-        raise InputError(f"{name} must lie in [{lo}, {hi}]{unit_text(unit)}, got {show(value)}")
+        raise ValueError(f"{name} must lie in [{lo}, {hi}]{unit_text(unit)}, got {show(value)}")
     return v
 
 
@@ -97,12 +97,12 @@ def integer(value, name: str, *, nonneg: bool = False, positive: bool = False) -
     except OverflowError:
         raise InputError(f"{name} is too large: {show(value)}") from None
     if not math.isfinite(v) or v != math.floor(v):
-        raise InputError(f"{name} must be an integer, got {show(value)}")
+        raise ValueError(f"{name} must be an integer, got {show(value)}")
     i = int(value)
     if positive and i <= 0:
-        raise InputError(f"{name} must be a positive integer, got {show(value)}")
+        raise ValueError(f"{name} must be a positive integer, got {show(value)}")
     if nonneg and i < 0:
-        raise InputError(f"{name} must not be negative, got {show(value)}")
+        raise ValueError(f"{name} must not be negative, got {show(value)}")
     return i
 
 
@@ -172,7 +172,7 @@ def float_array(value, name: str, *, finite: bool = False) -> np.ndarray:
         raise InputError(f"{name} must hold numbers, got {show(value)} (dtype {arr.dtype})")
     arr = arr.astype(float, copy=False)
     if finite and not np.all(np.isfinite(arr)):
-        raise InputError(f"{name} must be finite, got {show(value)}")
+        raise ValueError(f"{name} must be finite, got {show(value)}")
     return arr
 
 
@@ -188,7 +188,7 @@ def index_array(value, name: str) -> np.ndarray:
         return arr.astype(np.int64, copy=False)
     if arr.dtype.kind == "f" and np.all(np.isfinite(arr)) and np.all(arr == np.floor(arr)):
         return arr.astype(np.int64)
-    raise InputError(f"{name} must be an integer index (a cell has whole-number indices), got {show(value)}")
+    raise ValueError(f"{name} must be an integer index (a cell has whole-number indices), got {show(value)}")
 
 
 def joints(value, name: str = "joints", *, min_rows: int = 1) -> np.ndarray:

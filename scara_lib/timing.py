@@ -1004,8 +1004,8 @@ def cartesian_line(robot, q_a, q_b, *, n: int | None = None, tolerance: float = 
     qb = np.array(_checks.vector(q_b, "q_b", 3, what="joint values (θ1, θ2 in radians, d in metres)"))
     if n is not None:
         n = _checks.integer(n, "n")
-        if n < 2:
-            raise _checks.InputError(f"n must be at least 2 (the two ends), got {n}")
+        if not 2 <= n <= MAX_LINE:
+            raise _checks.InputError(f"n must be from 2 (the two ends) to {MAX_LINE:,}, got {n}")
     tolerance = _checks.real(tolerance, "tolerance", positive=True, unit="metres")
     flat = 1e-12
     if elbow is None:
@@ -1051,13 +1051,18 @@ def cartesian_line(robot, q_a, q_b, *, n: int | None = None, tolerance: float = 
     if n is not None:
         return solve(n)
     m = max(2, int(math.ceil(float(np.linalg.norm(pb - pa)) / 0.01)) + 1)
-    for _ in range(20):
+    while m <= MAX_LINE:                        # a bound on the memory, not only on the time
         q = solve(m)
         if _chord_bound(robot, q).max(initial=0.0) <= tolerance:
             return q
         m = 2 * m - 1
     raise _checks.InputError(f"the line needs more than {m} configurations for tolerance = {tolerance:g} m "
                              "(it passes too close to the stretched arm, θ2 = 0); pass n or a larger tolerance")
+
+
+#: the most configurations :func:`cartesian_line` returns (near the stretched arm a tight
+#: tolerance would otherwise ask for millions of rows)
+MAX_LINE = 100_000
 
 
 def line_deviation(robot, joints, *, samples: int = 64) -> float:

@@ -316,9 +316,9 @@ def test_a_line_through_the_inner_hole_is_out_of_reach():
 
 
 @pytest.mark.parametrize("kwargs, match", [
-    (dict(n=1), "n must be at least 2"), (dict(n=2.5), "n must be"), (dict(tolerance=0), "tolerance must be positive"),
+    (dict(n=1), "n must be from 2"), (dict(n=10**6), r"n must be from 2 \(the two ends\) to 100,000"), (dict(n=2.5), "n must be"), (dict(tolerance=0), "tolerance must be positive"),
     (dict(q_a=[0, 1]), "q_a must be three"), (dict(q_b="abc"), "q_b must be three"), (dict(elbow=3), "elbow must be"),
-], ids=["n-one", "n-fraction", "tolerance-zero", "qa-two", "qb-str", "elbow-three"])
+], ids=["n-one", "n-huge", "n-fraction", "tolerance-zero", "qa-two", "qb-str", "elbow-three"])
 def test_cartesian_line_names_a_bad_argument(cobra, kwargs, match):
     args = dict(q_a=[0.0, 1.0, 0.05], q_b=[0.3, 1.2, 0.05])
     args.update(kwargs)
@@ -381,3 +381,17 @@ def test_draw_manipulability_draws_sin_theta2_of_the_sampled_motion():
     with pytest.raises(sl.InputError, match="2 paths but 1 labels"):
         draw_manipulability(robot, [timed, timed], ax=ax, labels=["one"])
     plt.close(fig)
+
+
+def test_draw_tool_paths_names_a_bad_argument():
+    import matplotlib.pyplot as plt
+    from scara_lib.plotting import draw_tool_paths
+
+    robot = sl.load_robot("cobra600")
+    q = [[0.0, 1.0, 0.05], [0.3, 1.2, 0.05]]
+    for kwargs, match in ((dict(paths=[]), "paths is empty"), (dict(paths=[q, q], labels=["one"]), "2 paths but 1 labels"),
+                          (dict(paths=[[0.0, 1.0, 0.05]]), r"paths\[0\] must have shape \(N, 3\)"),
+                          (dict(paths=[q], samples=0), "samples must be a positive integer")):
+        with pytest.raises(ValueError, match=match):
+            draw_tool_paths(robot, **kwargs)
+    plt.close("all")

@@ -82,12 +82,14 @@ def test_the_planners_path_is_drawn(fig15_scene):
     (dict(d=0.5), r"d must be within the robot's stroke \[0, 0.3\] m, got 0.5"),
     (dict(step=0.0), "step must be positive"),
     (dict(n1=1), "n1 must be an integer from 2 to 2001, got 1"),
-    (dict(n2=2.5), "n2 must be an integer, got 2.5"),
+    (dict(n2=2.5), "n2 must be an integer, got 2.5"),     # a wrong value, not a wrong kind: a ValueError
     (dict(robot="cobra600"), "robot must be a Scara"),
     (dict(scene=42), "scene must be a Scene"),
+    (dict(paths=[[0.0, 1.0, 0.1]]), "paths must be a dict"),
+    (dict(paths={"mine": [0.0, 1.0, 0.1]}), r"paths\['mine'\] must have shape \(N, 3\)"),
 ])
 def test_bad_input_is_refused(kwargs, match):
-    with pytest.raises(InputError, match=match):
+    with pytest.raises(ValueError if "n2" in kwargs else InputError, match=match):
         cspace_widget(**{"scene": NAME, "planner": None, **kwargs})
 
 

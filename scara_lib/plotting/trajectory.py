@@ -15,6 +15,7 @@ import numpy as np
 
 from .axes import axes_2d
 from .robot import draw_boxes_top
+from .. import _checks
 from .._checks import InputError
 
 __all__ = ["draw_joint_speeds", "draw_tool_paths", "draw_manipulability"]
@@ -42,8 +43,9 @@ def draw_joint_speeds(path, *, ax=None, label: str = "", linestyle: str = "-", s
     -------
     list of Line2D
     """
+    samples = _checks.integer(samples, "samples", positive=True)
     ax = axes_2d(ax, figsize=(7.5, 3.2))
-    t = np.linspace(0.0, float(path.cycle_time), int(samples))
+    t = np.linspace(0.0, float(path.cycle_time), samples)
     _, qd, _ = path.sample(t)
     v = np.asarray(path.velocity_limits, dtype=float)
     lines = []
@@ -77,15 +79,21 @@ def draw_tool_paths(robot, paths, *, ax=None, labels=None, scene=None, samples: 
     -------
     list of artists
     """
+    # checked before drawing: a bad argument names itself instead of failing inside numpy
+    paths = [_checks.joints(q, f"paths[{i}]") for i, q in enumerate(paths)]
+    if not paths:
+        raise InputError("draw_tool_paths: paths is empty; give at least one joint path")
+    labels = list(labels) if labels is not None else [f"path {i}" for i in range(len(paths))]
+    if len(labels) != len(paths):
+        raise InputError(f"draw_tool_paths: {len(paths)} paths but {len(labels)} labels")
+    samples = _checks.integer(samples, "samples", positive=True)
     ax = axes_2d(ax)
     artists = []
     if scene is not None:
         artists += draw_boxes_top(scene.obstacles, ax=ax, labels=True)
     styles = ("-", "--", ":", "-.")
     colours = ("#CC79A7", "#0072B2", "#E69F00", "#009E73")
-    labels = list(labels) if labels is not None else [f"path {i}" for i in range(len(paths))]
-    for i, joints in enumerate(paths):
-        q = np.asarray(joints, dtype=float)
+    for i, q in enumerate(paths):
         s = np.arange(samples + 1) / samples
         dense = (q[:-1, None, :] + s[None, :, None] * np.diff(q, axis=0)[:, None, :]).reshape(-1, 3) \
             if len(q) > 1 else q
@@ -140,6 +148,7 @@ def draw_manipulability(robot, paths, *, ax=None, labels=None, styles=None, samp
     >>> bool(line.get_ydata().min() < 0.01)     # θ2 passes 0: the stretched arm
     True
     """
+    samples = _checks.integer(samples, "samples", positive=True)
     ax = axes_2d(ax, figsize=(7.5, 3.2))
     paths = list(paths)
     labels = list(labels) if labels is not None else [None] * len(paths)

@@ -121,7 +121,9 @@ def cspace_widget(robot=None, scene="fig15_elbow_change", *, planner="safe dual 
         else:
             res = PLANNERS[planner](robot, scene)
             paths = {planner: res} if res.reached else {}
-    shown = {label: np.asarray(getattr(p, "joints", p), dtype=float).reshape(-1, 3) for label, p in paths.items()}
+    if not isinstance(paths, dict):
+        raise _checks.InputError(f"paths must be a dict label -> result or (N, 3) joints, got {_checks.show(paths)}")
+    shown = {label: _checks.joints(getattr(p, "joints", p), f"paths[{label!r}]") for label, p in paths.items()}
     goal = next((q[-1] for q in shown.values() if len(q)), None)
 
     sliders = {"d": W.FloatSlider(value=d, min=lo, max=hi, step=step, description="d (m)", readout_format=".3f",
