@@ -8,11 +8,14 @@ with ``-s``), it does not require a collision-free motion.  Skipped when ompl is
 """
 from __future__ import annotations
 
+import importlib.util
+from pathlib import Path
+
 import numpy as np
 import pytest
 
 ompl = pytest.importorskip("ompl")
-from ompl import base as ob, geometric as og, util as ou  # noqa: E402
+from ompl import util as ou  # noqa: E402
 
 from scara_lib import load_robot, load_scene, verify_motion  # noqa: E402
 from scara_lib.collision.clearance import configuration_clearance  # noqa: E402
@@ -20,53 +23,23 @@ from scara_lib.planners.result import goal_configurations  # noqa: E402
 from scara_lib.smoothing import shortcut  # noqa: E402
 
 pytestmark = pytest.mark.ompl
+BENCH = Path(__file__).parent / "benchmarks" / "bench_ompl.py"
+
+
+def _bench():
+    """The benchmark script, whose ``ompl_rrt_connect`` is the one OMPL set-up (written once)."""
+    spec = importlib.util.spec_from_file_location("bench_ompl", BENCH)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
 
 
 def ompl_rrt_connect(robot, scene, *, resolution=0.01, seconds=10.0):
     """OMPL's RRTConnect over (θ1, θ2, d) within the joint limits, to either goal configuration.
 
-    Returns (solved exactly, joints (N, 3), states checked by the validity checker)."""
-    space = ob.RealVectorStateSpace(3)
-    bounds = ob.RealVectorBounds(3)
-    for i, (lo, hi) in enumerate((robot.theta1_limits, robot.theta2_limits, robot.d_limits)):
-        bounds.setLow(i, lo)
-        bounds.setHigh(i, hi)
-    space.setBounds(bounds)
-    si = ob.SpaceInformation(space)
-    checked = [0]
-
-    def valid(s):
-        checked[0] += 1
-        return bool(configuration_clearance(robot, scene, s[0], s[1], s[2]).clearance >= 0)
-
-    si.setStateValidityChecker(valid)
-    si.setStateValidityCheckingResolution(resolution)     # a fraction of the space's extent
-    si.setup()
-
-    def state(q):
-        s = space.allocState()
-        for i in range(3):
-            s[i] = float(q[i])
-        return s
-
-    pdef = ob.ProblemDefinition(si)
-    pdef.addStartState(state(scene.start))
-    goals = ob.GoalStates(si)
-    goal_q, ok, _ = goal_configurations(robot, scene.goal)
-    for q, v in zip(goal_q, ok):
-        if v and valid(q):
-            goals.addState(state(q))
-    pdef.setGoal(goals)
-    planner = og.RRTConnect(si)
-    planner.setProblemDefinition(pdef)
-    planner.setup()
-    status = planner.solve(seconds)
-    exact = str(status) == "Exact solution"
-    if not exact:
-        return False, np.zeros((0, 3)), checked[0]
-    path = pdef.getSolutionPath()
-    q = np.array([[path.getState(k)[i] for i in range(3)] for k in range(path.getStateCount())])
-    return True, q, checked[0]
+    Returns (solved exactly, joints (N, 3))."""
+    q = _bench().ompl_rrt_connect(robot, scene, resolution, seconds)
+    return (q is not None), (np.zeros((0, 3)) if q is None else q)
 
 
 @pytest.fixture(scope="module", autouse=True)
@@ -79,8 +52,8 @@ def _quiet_ompl():
 def test_ompl_rrt_connect_in_the_joint_space_then_verify_motion(name):
     scene = load_scene(name)
     robot = load_robot(scene.robot)
-    solved, q, checked = ompl_rrt_connect(robot, scene)
-    assert solved and checked > 0
+    solved, q = ompl_rrt_connect(robot, scene)
+    assert solved and len(q) >= 2
     # OMPL's path: from the start, to exactly one of the goal's configurations, every state valid
     assert np.allclose(q[0], scene.start, atol=1e-12)
     goal_q, ok, _ = goal_configurations(robot, scene.goal)
@@ -90,7 +63,7 @@ def test_ompl_rrt_connect_in_the_joint_space_then_verify_motion(name):
     assert np.all(configuration_clearance(robot, scene, *q.T).clearance >= 0)
     # the post-check: between its states OMPL's motion may collide (reported, not required)
     check = verify_motion(robot, scene, q)
-    print(f"\n{name}: OMPL RRTConnect, {len(q)} states, {checked} validity checks; verify_motion: "
+    print(f"\n{name}: OMPL RRTConnect, {len(q)} states; verify_motion: "
           f"{check.describe()}")
     assert np.isfinite(check.clearance) and len(check.segment_clearance) == len(q) - 1
     if check.safe:                     # a certified OMPL path can be shortened by the library too
