@@ -38,8 +38,9 @@ MASK_BYTES_PER_CELL = 4
 #: distance matrices and their padded copy, the value matrices, the free and goal
 #: masks, the fill's temporaries)
 DUAL_GRID_PAPER = 72
-#: the same with ``safe=True`` (the masks of every move too), plus per box
-DUAL_GRID_SAFE, DUAL_GRID_SAFE_PER_BOX = 144, 32
+#: the same with ``safe=True`` (the masks of every move too, the clearance of every
+#: state), plus per box (measured: about 72 bytes a cell at 1 cm and 5 mm cells, 1 to 4 boxes)
+DUAL_GRID_SAFE, DUAL_GRID_SAFE_PER_BOX = 96, 2
 #: bytes per node of a joint-space plan (free mask, levels, goal mask, clearances)
 JOINT_GRID_PAPER, JOINT_GRID_SAFE = 48, 112
 #: bytes per workspace cell the metric search (Dijkstra, A*) adds to the dual grid's

@@ -443,3 +443,49 @@ def test_bad_choices_are_input_errors_not_overflows(kwargs):
     robot, scene = _bundled("fig08_environment")
     with pytest.raises(InputError, match=next(iter(kwargs))):
         plan_metric(robot, scene, **kwargs)
+
+
+@pytest.mark.parametrize("name, cell", [("fig08_environment", 0.06), ("fig15_elbow_change", 0.07)])
+def test_block_verdicts_are_those_of_one_certify_segments_per_state(name, cell):
+    """The safe search decides the moves out of a whole block of cells at once (issue 23); each
+    verdict must be the one certify_segments gives for the moves of that state alone (the search
+    before), the face moves the masks', never one across the θ1 seam: states drawn from every
+    part of the grid, edge blocks (few cells, fewer moves) included."""
+    from scara_lib.collision import certify_segments
+    from scara_lib.planners.metric import _BlockMoves
+    from scara_lib.search import flat
+    scene = dataclasses.replace(load_scene(name), cell_size=cell, c1=None, c2=None)
+    robot = load_robot(scene.robot)
+    dg = dual_grid(robot, scene, safe=True)
+    moves = moves_of(3)
+    fg = flat(dg.graph(moves))
+    blocks = _BlockMoves(robot, dg, moves, fg)
+    states = np.argwhere(dg.free)
+    near = states[dg.clearance[tuple(states.T)] < 0.03]            # where the certificates decide
+    rng = np.random.default_rng(5)
+    shape = np.array(dg.grid.shape)
+    refused = compared = 0
+    picks = np.concatenate([near[rng.choice(len(near), 40, replace=False)],
+                            states[rng.choice(len(states), 20, replace=False)]])
+    for k, f, c, h in picks:
+        s = int(k) * fg.Pn + int(np.ravel_multi_index((f + 1, c + 1, h + 1), fg.padded))
+        asked, want = [], []
+        q_a = dg.configuration(int(k), int(f), int(c), int(h))
+        for j, m in enumerate(moves):
+            n = np.array([f, c, h]) + m
+            if not ((n >= 0).all() and (n < shape).all() and dg.free[(k,) + tuple(n)]):
+                continue
+            asked.append(j)
+            q_b = dg.configuration(int(k), *(int(v) for v in n))
+            if j < 6:
+                want.append(bool(dg.edges[k, j, f, c, h]))
+            elif abs(q_b[0] - q_a[0]) > math.pi:
+                want.append(False)
+            else:
+                want.append(bool(certify_segments(robot, scene, q_a, [q_b], margin=dg.margin, tolerance=dg.tolerance,
+                                                  clearance_from=dg.clearance[k, f, c, h],
+                                                  clearance_to=[dg.clearance[(k,) + tuple(n)]])[0]))
+        assert blocks(s, asked) == want, (k, f, c, h)
+        refused += want.count(False)
+        compared += len(want)
+    assert compared > 500 and refused > 10               # real verdicts both ways

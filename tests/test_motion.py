@@ -212,6 +212,23 @@ def test_certify_motions_equals_the_brute_force_over_every_sample(seed, T):
     assert 0 < got.sum() < got.size
 
 
+@pytest.mark.parametrize("seed, T", [(4, ()), (5, (3,)), (6, (2, 2))], ids=["flat", "T3", "T2x2"])
+def test_certify_motions_reduced_equals_the_full_evaluation(seed, T):
+    """reduced=True (the evaluator returns the minimum over the samples) gives the same verdicts
+    as the full (len, m, *T) evaluation, whatever the chunk sizes."""
+    E = 300
+    n, delta, clearance = _synthetic(seed, E, T)
+    low = np.minimum(clearance(np.arange(E), np.zeros((E, 1)))[:, 0], clearance(np.arange(E), np.ones((E, 1)))[:, 0])
+    full = certify_motions(clearance, n, delta, low, 0.01)
+    reduced = certify_motions(lambda e, s: clearance(e, s).min(axis=1), n, delta, low, 0.01, reduced=True,
+                              width=1, per_motion=int(np.prod(T, dtype=int)))
+    np.testing.assert_array_equal(reduced, full)
+    assert 0 < full.sum() < full.size
+    # a wrong reduction (the last sample instead of the minimum) is caught: the test can fail
+    wrong = certify_motions(lambda e, s: clearance(e, s)[:, -1], n, delta, low, 0.01, reduced=True)
+    assert (wrong != full).any()
+
+
 def test_certify_motions_need_leaves_the_others_false():
     E = 200
     n, delta, clearance = _synthetic(7, E)

@@ -144,6 +144,41 @@ def test_the_mask_cases_meet_swings():
     assert refused >= 1, refused
 
 
+def test_the_quill_inside_a_box_has_the_general_kernels_signed_distance():
+    """The closed form for a vertical axis that meets a box (max of the face excesses, the z ones
+    at the box's mid-height clipped to the axis) against the general segment-box kernel."""
+    from scara_lib.collision.clearance import min_clearance_over_boxes
+    from scara_lib.collision.swept import _quill_inside
+    from scara_lib.data import as_box_arrays
+    rng = np.random.default_rng(11)
+    lo = rng.uniform(-1, 1, (5, 3))
+    B = as_box_arrays((lo, lo + rng.uniform(0.05, 0.6, (5, 3))))
+    k = rng.integers(0, 5, 4000)                       # axes through box k: inside its footprint
+    x, y = (rng.uniform(B.lo[k, i], B.hi[k, i]) for i in (0, 1))
+    z0 = rng.uniform(B.lo[k, 2] - 0.5, B.hi[k, 2])
+    z1 = z0 + rng.uniform(0.0, 0.8, 4000)
+    z1 = np.maximum(z1, B.lo[k, 2])                    # the axis reaches the box's height range
+    got = _quill_inside(x, y, z0, z1, B)
+    p0, p1 = np.stack([x, y, z0], -1), np.stack([x, y, z1], -1)
+    want = min_clearance_over_boxes(p0, p1, 0.0, B)[0]
+    assert (want <= 1e-12).all() and (want < -1e-3).mean() > 0.8       # (touching a face: 0 up to rounding)
+    np.testing.assert_allclose(got, want, rtol=0, atol=1e-15)
+    # the z excess matters: with the x, y excess alone the values would differ
+    assert (np.abs(got - np.maximum(np.maximum(B.lo[k, 0] - x, x - B.hi[k, 0]),
+                                    np.maximum(B.lo[k, 1] - y, y - B.hi[k, 1]))) > 1e-3).any()
+
+
+def test_safe_cell_arrays_are_the_masks_arrays():
+    from scara_lib.collision.swept import safe_cell_arrays
+    robot, scene, grid, band, masks, valid, q = _masks(*MASK_CASES[1])
+    ik = column_ik(robot, grid)
+    free, edges, swing, cl = safe_cell_arrays(robot, grid, scene.obstacles, ik, band, margin=MASK_CASES[1][3],
+                                              tolerance=TOL)
+    for got, want in ((free, masks.free), (edges, masks.edges), (swing, masks.swing), (cl, masks.clearance)):
+        assert got.flags.writeable and not want.flags.writeable
+        np.testing.assert_array_equal(got, want)
+
+
 def test_safe_node_masks_are_verify_motions():
     robot, scene = random_scene("paper_scara", 53, 0.13, n_boxes=CROWDED)
     jg = JointGrid.for_robot(robot, (math.radians(20), math.radians(20), 0.1))

@@ -58,6 +58,7 @@ Examples
 """
 from __future__ import annotations
 
+import math
 from functools import lru_cache
 from typing import NamedTuple
 
@@ -66,7 +67,7 @@ import sympy as sp
 
 from .. import _checks
 from .. import symbolic as S
-from ..data import BoxArrays, as_box_arrays
+from ..data import Box, BoxArrays, Scene, as_box_arrays
 from ..kinematics import Scara, as_robot
 
 __all__ = ["MOVING_LINKS", "BoxArrays", "ConfigurationClearance", "as_box_arrays", "point_box_distance",
@@ -378,6 +379,13 @@ def _endpoints_function(a: float, b: float, c: float, e: float, caps: tuple):
     come out as exact constants, and the quill's two ends share x and y
     exactly, which the distance kernel turns into fewer candidates.
     """
+    return sp.lambdify((S.theta1, S.theta2, S.d), _endpoint_exprs(a, b, c, e, caps), "numpy", cse=True)
+
+
+@lru_cache(maxsize=16)
+def _endpoint_exprs(a: float, b: float, c: float, e: float, caps: tuple) -> tuple:
+    """The 18 sympy expressions behind :func:`_endpoints_function`: for each capsule
+    in ``caps`` the x, y, z of ``p0`` then of ``p1`` in frame 0."""
     frames = {0: sp.eye(4), 1: S.T1(), 2: S.T2(), 3: S.T3()}
     params = {S.a: a, S.b: b, S.c: c, S.e: e}
     exprs = []
@@ -385,7 +393,7 @@ def _endpoints_function(a: float, b: float, c: float, e: float, caps: tuple):
         M = frames[cap.frame].subs(params)
         for p in (cap.p0, cap.p1):
             exprs.extend(M[:3, :] * sp.Matrix([*map(sp.Float, p), 1]))
-    return sp.lambdify((S.theta1, S.theta2, S.d), exprs, "numpy", cse=True)
+    return tuple(exprs)
 
 
 class ConfigurationClearance(NamedTuple):
@@ -403,6 +411,11 @@ class ConfigurationClearance(NamedTuple):
 def configuration_clearance(robot: Scara, boxes, theta1, theta2, d) -> ConfigurationClearance:
     """Clearance of configurations: min over links 1-3 and the boxes of ``sd - radius``.
 
+    The SCARA's structure makes this fast (links 1 and 2 horizontal, the quill
+    vertical: see *The fast path* below); the values are those of the general
+    segment-box kernel for every (link, box) pair,
+    :func:`_configuration_clearance_general`, bit for bit.
+
     Parameters
     ----------
     robot : Scara
@@ -415,7 +428,32 @@ def configuration_clearance(robot: Scara, boxes, theta1, theta2, d) -> Configura
     -------
     ConfigurationClearance
         ``clearance`` (...) in metres (``+inf`` without boxes), ``link`` (...)
-        index into :data:`MOVING_LINKS`, ``box`` (...) index of the box.
+        index into :data:`MOVING_LINKS`, ``box`` (...) index of the box.  Ties go
+        to the first link, then to the first box (-1 and link 0 without boxes).
+        Scalar inputs give 0-d arrays.
+
+    Notes
+    -----
+    *The fast path.*  Links 1 and 2 stay at constant heights (T1 and T2 rotate
+    about z) and the quill is vertical, so the general kernel
+    (:func:`_segment_box_dist2`) only ever moves along x and y for links 1-2
+    (z is a constant excess, the vertical gap) and along z for the quill (x and
+    y are the constant horizontal distance of its axis to the box's footprint).
+    The fast path runs exactly these operations of that kernel, in the same
+    order, and only for the (link, box) pairs that can decide the minimum:
+    every pair first gets a cheap lower bound of its clearance (the distance
+    from the segment's bounding box, or the gap along its normal, to the box;
+    for the quill ``sqrt(dxy² + dz²)``); the pair with the smallest bound is
+    computed exactly, and then only the pairs whose bound does not exceed the
+    smallest clearance found, since the others can neither be the minimum nor
+    tie with it.  Pairs where the axis meets the box (distance 0) take the
+    general inside depth (:func:`_inside_depth`).  One configuration is done
+    in Python floats (no numpy overhead; the end points from the same sympy
+    expressions lambdified with ``math``, which gives numpy's values wherever
+    numpy's sin and cos are the C library's), many column by column in blocks
+    of ``_BLOCK`` configurations, the general path's blocks.  A robot whose
+    link capsules do not fit this structure (:func:`_fast_structure`) takes
+    the general path.
 
     Examples
     --------
@@ -425,6 +463,46 @@ def configuration_clearance(robot: Scara, boxes, theta1, theta2, d) -> Configura
     >>> cc = configuration_clearance(robot, scene, *np.array(scene.start)[:, None])
     >>> cc.clearance.shape, bool(cc.clearance[0] > 0)
     ((1,), True)
+    >>> one = configuration_clearance(robot, scene, *scene.start)          # one configuration: 0-d arrays
+    >>> one.clearance.shape, float(one.clearance) == float(cc.clearance[0])
+    ((), True)
+    """
+    as_robot(robot)
+    if type(theta1) in _SCALAR_TYPES and type(theta2) in _SCALAR_TYPES and type(d) in _SCALAR_TYPES:
+        # one configuration given as numbers (float_array would take them as they are)
+        hit = _PREPARED.get((id(robot), id(boxes)))
+        if hit is None or hit[0] is not robot or hit[1] is not boxes:
+            hit = _prepare(robot, boxes)                     # raises what as_box_arrays raises
+        st, B, table = hit[2:]
+        t1, t2, dd = float(theta1), float(theta2), float(d)
+        if st is not None and math.isfinite(t1) and math.isfinite(t2) and math.isfinite(dd):
+            c, j, k = _clearance_one(st, B, table, t1, t2, dd)
+            return ConfigurationClearance(np.array(c), np.array(j, _INTP), np.array(k, _INTP))
+        return _configuration_clearance_general(robot, B, t1, t2, dd)
+    st = _fast_structure(robot)
+    B = as_box_arrays(boxes)
+    theta1, theta2, d = (_checks.float_array(v, k) for k, v in (("theta1", theta1), ("theta2", theta2), ("d", d)))
+    if st is None:
+        return _configuration_clearance_general(robot, B, theta1, theta2, d)
+    th = np.broadcast_arrays(theta1, theta2, d)          # the general path's broadcasting (and its errors)
+    shape = th[0].shape
+    table = _box_table(st, B)
+    if table is None:
+        return _configuration_clearance_general(robot, B, theta1, theta2, d)
+    if th[0].size == 1:
+        t1, t2, dd = (float(v.reshape(())) for v in th)
+        if math.isfinite(t1) and math.isfinite(t2) and math.isfinite(dd):
+            c, j, k = _clearance_one(st, B, table, t1, t2, dd)
+            return ConfigurationClearance(np.full(shape, c), np.full(shape, j, dtype=np.intp),
+                                          np.full(shape, k, dtype=np.intp))
+        return _configuration_clearance_general(robot, B, theta1, theta2, d)
+    return _clearance_many(st, B, th, shape)
+
+
+def _configuration_clearance_general(robot: Scara, boxes, theta1, theta2, d) -> ConfigurationClearance:
+    """:func:`configuration_clearance` by the general kernel for every (link, box) pair.
+
+    Any robot; the oracle of the fast path (the same values, bit for bit).
     """
     as_robot(robot)
     B = as_box_arrays(boxes)
@@ -442,6 +520,608 @@ def configuration_clearance(robot: Scara, boxes, theta1, theta2, d) -> Configura
             link = np.where(better, j, link)
             box = np.where(better, k, box)
     return ConfigurationClearance(best, link, box)
+
+
+# ---------------------------------------------------------------- the fast path
+#: inputs taken as one configuration without numpy: ``float_array`` would keep
+#: them as they are (ints, bools and other types take the array path, its checks)
+_SCALAR_TYPES = frozenset({float, np.float64})
+_INTP = np.dtype(np.intp)
+
+#: the bounds that cull (link, box) pairs carry rounding errors of about
+#: 1e-16 m: a pair is dropped only when its lower bound exceeds the smallest
+#: clearance by more than this (metres); and a pair whose lower bound of the
+#: distance is below it may touch or enter the box (a negative signed
+#: distance, below any distance bound), so it is always computed
+_SLACK = 1e-9
+
+
+class _Structure(NamedTuple):
+    """What the fast path needs of a robot (:func:`_fast_structure`)."""
+
+    math_fn: object          # the 18 end-point coordinates, lambdified with "math"
+    numpy_fn: object         # the same, with "numpy" (:func:`_endpoints_function`)
+    z: tuple                 # the constant heights of links 1 and 2
+    radii: tuple             # of links 1, 2, 3
+
+
+_STRUCTURES: dict = {}       # id(robot) -> (robot, _Structure or None); robots are immutable
+_PREPARED: dict = {}         # (id(robot), id(boxes)) -> _prepare(robot, boxes)
+
+
+def _fast_structure(robot: Scara):
+    """The fast path's view of ``robot``, or None when its capsules do not fit it.
+
+    It fits when, in the sympy end-point expressions of :func:`_endpoints_function`
+    (the ones the general path evaluates), link 1 and link 2 have the same constant
+    z at both ends and different (x, y) ends, and the quill (link 3) has the same x
+    and y expressions at both ends and different z: then the general kernel's
+    arithmetic for them is exactly the one the fast path runs (x, y moving and z
+    static, or z moving and x, y static), and the lambdified "math" and "numpy"
+    functions evaluate the same code.
+    """
+    hit = _STRUCTURES.get(id(robot))
+    if hit is not None and hit[0] is robot:
+        return hit[1]
+    try:
+        caps = tuple(robot.links[name] for name in MOVING_LINKS)
+    except KeyError:                 # the general path raises it, after checking the inputs
+        return None
+    ex = _endpoint_exprs(robot.a, robot.b, robot.c, robot.e, caps)
+    ok = True
+    for j in (0, 1):
+        z0, z1 = ex[6 * j + 2], ex[6 * j + 5]
+        ok &= bool(z0.is_number and z1.is_number and z0 == z1)
+        ok &= not (ex[6 * j] == ex[6 * j + 3] and ex[6 * j + 1] == ex[6 * j + 4])
+    ok &= bool(ex[12] == ex[15] and ex[13] == ex[16] and ex[14] != ex[17])
+    st = None
+    if ok:
+        numpy_fn = _endpoints_function(robot.a, robot.b, robot.c, robot.e, caps)
+        math_fn = sp.lambdify((S.theta1, S.theta2, S.d), ex, "math", cse=True)
+        # the constants exactly as the general path gets them from its function
+        const = numpy_fn(0.0, 0.0, 0.0)
+        st = _Structure(math_fn, numpy_fn, (float(const[2]), float(const[8])),
+                        tuple(float(cap.radius) for cap in caps))
+    if len(_STRUCTURES) > 64:
+        _STRUCTURES.clear()
+    _STRUCTURES[id(robot)] = (robot, st)
+    return st
+
+
+def _prepare(robot: Scara, boxes) -> tuple:
+    """``(robot, boxes, structure, BoxArrays, box table)`` for one-configuration calls.
+
+    Raises what :func:`as_box_arrays` raises.  Kept (in ``_PREPARED``) when the boxes
+    are a Scene or a tuple of Box: robots, scenes and boxes are immutable, so the
+    entry cannot go stale, and holding them keeps their ids from being reused.
+    """
+    st = _fast_structure(robot)
+    B = as_box_arrays(boxes)
+    table = None if st is None else _box_table(st, B)
+    out = (robot, boxes, None if table is None else st, B, table)
+    if type(boxes) is Scene or (type(boxes) is tuple and boxes and all(type(b) is Box for b in boxes)):
+        if len(_PREPARED) > 64:
+            _PREPARED.clear()
+        _PREPARED[id(robot), id(boxes)] = out
+    return out
+
+
+def _box_table(st: _Structure, B: BoxArrays) -> list:
+    """One row per box for :func:`_clearance_one`:
+    ``(lx, hx, ly, hy, lz, hz, ea, e2a, eb, e2b)``, the corners as floats, the
+    vertical excess of links 1 and 2 (their constant z against the box's height
+    range) and its square, the general kernel's static part, computed as there.
+    None when a box is not finite with ``lo <= hi`` (a hand-made BoxArrays): the
+    culling bounds assume it, the general path does not."""
+    rows = []
+    for (lx, ly, lz), (hx, hy, hz) in zip(B.lo.tolist(), B.hi.tolist()):
+        if not (-math.inf < lx <= hx < math.inf and -math.inf < ly <= hy < math.inf
+                and -math.inf < lz <= hz < math.inf):
+            return None
+        ez = []
+        for z in st.z:
+            e = z - min(max(z, lz), hz)       # as the kernel: p0_z - clip(p0_z, lo_z, hi_z)
+            ez += (abs(e), e * e)
+        rows.append((lx, hx, ly, hy, lz, hz, *ez))
+    return rows
+
+
+# -- the general kernel's arithmetic in Python floats (one segment, one box)
+def _d2_py(p0, p1, lo, hi) -> float:
+    """:func:`_segment_box_dist2` for one segment and one box, the same operations
+    in the same order on Python floats (IEEE doubles like numpy's), so the same
+    bits.  An axis is static when the segment does not move along it."""
+    u = [p1[i] - p0[i] for i in range(3)]
+    moving = [i for i in range(3) if u[i] != 0]
+    static = 0.0
+    for i in range(3):
+        if u[i] == 0:
+            e = p0[i] - min(max(p0[i], lo[i]), hi[i])
+            static += e * e
+    if not moving:
+        return static
+    T = [0.0, 1.0]
+    for i in moving:
+        T.append(min(max((lo[i] - p0[i]) / u[i], 0.0), 1.0))
+        T.append(min(max((hi[i] - p0[i]) / u[i], 0.0), 1.0))
+
+    def excess(t):
+        g = f = 0.0
+        for i in moving:
+            q = p0[i] + t * u[i]
+            e = q - min(max(q, lo[i]), hi[i])
+            g += e * u[i]
+            f += e * e
+        return g, f
+
+    G, F = zip(*(excess(t) for t in T))
+    ta = max([t for t, g in zip(T, G) if g <= 0], default=-1.0)
+    tb = min([t for t, g in zip(T, G) if g >= 0], default=2.0)
+    has_a, has_b = ta >= 0, tb <= 1
+    ta, tb = (ta if has_a else 0.0), (tb if has_b else 1.0)
+    ga, gb = excess(ta)[0], excess(tb)[0]
+    denom = gb - ga
+    t_star = min(max(ta - (tb - ta) * ga / denom, ta), tb) if (tb > ta and denom > 0) else tb
+    t_star = (t_star if has_a else 0.0) if has_b else 1.0
+    return min(excess(t_star)[1], min(F)) + static
+
+
+def _inside_depth_py(p0, p1, lo, hi) -> float:
+    """:func:`_inside_depth` of one segment (3-sequences of floats), the same
+    operations in Python floats: the same bits."""
+    u = [p1[i] - p0[i] for i in range(3)]
+    alpha = [lo[i] - p0[i] for i in range(3)] + [p0[i] - hi[i] for i in range(3)]
+    beta = [-u[i] for i in range(3)] + u
+    T = [0.0, 1.0]
+    for j in range(6):
+        for k in range(j + 1, 6):
+            db = beta[j] - beta[k]
+            t = (alpha[k] - alpha[j]) / db if db != 0 else 0.0
+            T.append(min(max(t, 0.0), 1.0))
+    return min(max(a + t * b for a, b in zip(alpha, beta)) for t in T)
+
+
+def _d2_flat_py(x0, y0, ux, uy, lx, hx, ly, hy, static) -> float:
+    """:func:`_d2_py` of a segment moving along x and y (``ux``, ``uy`` != 0) with z
+    static (its excess² ``static``): the same bits, fewer operations.
+
+    A breakpoint clipped to 0 or 1 evaluates exactly like the candidate 0 or 1
+    (``x0 + 0.0 * ux == x0``, ``x0 + 1.0 * ux == x0 + ux``), so only the interior
+    ones are evaluated; the derivative at ``ta`` and ``tb`` is the one of their
+    candidate (the same expression of the same numbers).  A candidate with
+    ``f == 0`` (on the box) makes the kernel's ``min(f(t*), min f) + static``
+    exactly ``static``: the rest is skipped."""
+    # candidate t = 0
+    ex = x0 - lx if x0 < lx else (x0 - hx if x0 > hx else 0.0)
+    ey = y0 - ly if y0 < ly else (y0 - hy if y0 > hy else 0.0)
+    fmin = ex * ex + ey * ey
+    if fmin == 0:
+        return static
+    g = ex * ux + ey * uy
+    # ta: the largest candidate with f' <= 0 (-1: none), tb: the smallest with f' >= 0 (2: none)
+    if g > 0:
+        ta, ga, tb, gb = -1.0, 0.0, 0.0, g
+    else:
+        ta, ga = 0.0, g
+        tb, gb = (0.0, g) if g == 0 else (2.0, 0.0)
+    # candidate t = 1
+    q = x0 + ux
+    ex = q - lx if q < lx else (q - hx if q > hx else 0.0)
+    q = y0 + uy
+    ey = q - ly if q < ly else (q - hy if q > hy else 0.0)
+    f = ex * ex + ey * ey
+    if f < fmin:
+        if f == 0:
+            return static
+        fmin = f
+    g = ex * ux + ey * uy
+    if g <= 0:
+        ta, ga = 1.0, g
+    if g >= 0 and tb > 1.0:
+        tb, gb = 1.0, g
+    # the interior breakpoints
+    for t in ((lx - x0) / ux, (hx - x0) / ux, (ly - y0) / uy, (hy - y0) / uy):
+        if 0.0 < t < 1.0:
+            q = x0 + t * ux
+            ex = q - lx if q < lx else (q - hx if q > hx else 0.0)
+            q = y0 + t * uy
+            ey = q - ly if q < ly else (q - hy if q > hy else 0.0)
+            f = ex * ex + ey * ey
+            if f < fmin:
+                if f == 0:
+                    return static
+                fmin = f
+            g = ex * ux + ey * uy
+            if g > 0:
+                if t < tb:
+                    tb, gb = t, g
+            else:
+                if t > ta:
+                    ta, ga = t, g
+                if g == 0 and t < tb:
+                    tb, gb = t, g
+    t = _t_star(ta, ga, tb, gb)
+    q = x0 + t * ux
+    ex = q - lx if q < lx else (q - hx if q > hx else 0.0)
+    q = y0 + t * uy
+    ey = q - ly if q < ly else (q - hy if q > hy else 0.0)
+    f = ex * ex + ey * ey
+    return (f if f < fmin else fmin) + static
+
+
+def _t_star(ta, ga, tb, gb):
+    """The kernel's minimiser from the bracket: 1 (0) when f' < 0 (> 0) on all of [0, 1],
+    else the zero of f' by linear interpolation, clipped to [ta, tb]."""
+    if tb > 1:
+        return 1.0
+    if ta < 0:
+        return 0.0
+    denom = gb - ga
+    if tb > ta and denom > 0:
+        t = ta - (tb - ta) * ga / denom
+        return ta if t < ta else (tb if t > tb else t)
+    return tb
+
+
+def _d2_vert_py(z0, uz, lz, hz, static) -> float:
+    """:func:`_d2_py` of a segment moving along z only (``uz`` != 0), x and y static
+    (their excess² summed, ``static``): the same bits (see :func:`_d2_flat_py`)."""
+    e = z0 - lz if z0 < lz else (z0 - hz if z0 > hz else 0.0)
+    fmin = e * e
+    if fmin == 0:
+        return static
+    g = e * uz
+    if g > 0:
+        ta, ga, tb, gb = -1.0, 0.0, 0.0, g
+    else:
+        ta, ga = 0.0, g
+        tb, gb = (0.0, g) if g == 0 else (2.0, 0.0)
+    q = z0 + uz
+    e = q - lz if q < lz else (q - hz if q > hz else 0.0)
+    f = e * e
+    if f < fmin:
+        if f == 0:
+            return static
+        fmin = f
+    g = e * uz
+    if g <= 0:
+        ta, ga = 1.0, g
+    if g >= 0 and tb > 1.0:
+        tb, gb = 1.0, g
+    for t in ((lz - z0) / uz, (hz - z0) / uz):
+        if 0.0 < t < 1.0:
+            q = z0 + t * uz
+            e = q - lz if q < lz else (q - hz if q > hz else 0.0)
+            f = e * e
+            if f < fmin:
+                if f == 0:
+                    return static
+                fmin = f
+            g = e * uz
+            if g > 0:
+                if t < tb:
+                    tb, gb = t, g
+            else:
+                if t > ta:
+                    ta, ga = t, g
+                if g == 0 and t < tb:
+                    tb, gb = t, g
+    q = z0 + _t_star(ta, ga, tb, gb) * uz
+    e = q - lz if q < lz else (q - hz if q > hz else 0.0)
+    f = e * e
+    return (f if f < fmin else fmin) + static
+
+
+def _clearance_one(st: _Structure, B: BoxArrays, table: list, t1: float, t2: float, d: float):
+    """One finite configuration: ``(clearance, link, box)`` as Python numbers.
+
+    Every (link, box) pair gets a lower bound of its clearance (its ``key``); the
+    pairs are computed exactly from the smallest key on, as long as the key does
+    not exceed the smallest clearance found (the pairs left cannot be the minimum
+    nor tie with it); then the general rule picks among the computed pairs: per
+    link the first box of the smallest signed distance, over links the first of
+    the smallest clearance.
+    """
+    if not table:
+        return math.inf, 0, -1
+    v = st.math_fn(t1, t2, d)
+    ra, rb, rq = radii = st.radii
+    ax0, ay0, ax1, ay1 = v[0], v[1], v[3], v[4]
+    bx0, by0, bx1, by1 = v[6], v[7], v[9], v[10]
+    qx, qy, qz0, qz1 = v[12], v[13], v[14], v[17]
+    a_xl, a_xh = (ax0, ax1) if ax0 <= ax1 else (ax1, ax0)
+    a_yl, a_yh = (ay0, ay1) if ay0 <= ay1 else (ay1, ay0)
+    b_xl, b_xh = (bx0, bx1) if bx0 <= bx1 else (bx1, bx0)
+    b_yl, b_yh = (by0, by1) if by0 <= by1 else (by1, by0)
+    q_zl, q_zh = (qz0, qz1) if qz0 <= qz1 else (qz1, qz0)
+    sqrt, slack, ninf = math.sqrt, _SLACK, -math.inf
+    ka, kb, kq = ra + slack, rb + slack, rq + slack
+    keys = []                  # of pair p = 3 k + j (j: 0, 1 links 1 and 2, 2 the quill)
+    statics = []               # the general kernel's static excess² of pair p
+    hypot = math.hypot
+    for lx, hx, ly, hy, lz, hz, ea, e2a, eb, e2b in table:
+        # links 1 and 2: the distance of their bounding boxes (z: the constant excess)
+        gx = lx - a_xh if a_xh < lx else (a_xl - hx if a_xl > hx else 0.0)
+        gy = ly - a_yh if a_yh < ly else (a_yl - hy if a_yl > hy else 0.0)
+        la = hypot(gx, gy, ea)
+        gx = lx - b_xh if b_xh < lx else (b_xl - hx if b_xl > hx else 0.0)
+        gy = ly - b_yh if b_yh < ly else (b_yl - hy if b_yl > hy else 0.0)
+        lb = hypot(gx, gy, eb)
+        # the quill: the horizontal excess of its axis (exactly the kernel's static part),
+        # the vertical gap
+        gx = lx - qx if qx < lx else (qx - hx if qx > hx else 0.0)
+        gy = ly - qy if qy < ly else (qy - hy if qy > hy else 0.0)
+        e2q = gx * gx + gy * gy
+        gz = lz - q_zh if q_zh < lz else (q_zl - hz if q_zl > hz else 0.0)
+        lq = sqrt(e2q + gz * gz)
+        # below the slack a pair may touch or enter the box (a negative signed distance)
+        keys += (la - ka if la > slack else ninf, lb - kb if lb > slack else ninf, lq - kq if lq > slack else ninf)
+        statics += (e2a, e2b, e2q)
+    # per link (segment start, direction), for the exact kernels
+    links = ((ax0, ay0, ax1 - ax0, ay1 - ay0), (bx0, by0, bx1 - bx0, by1 - by0))
+    best = math.inf
+    pick = [(math.inf, -1)] * 3        # per link: the smallest signed distance and its box
+    n_done = 0
+    for p in sorted(range(len(keys)), key=keys.__getitem__):
+        if keys[p] > best:
+            break
+        k, j = divmod(p, 3)
+        lx, hx, ly, hy, lz, hz = table[k][:6]
+        if j == 2:
+            uz = qz1 - qz0
+            if uz != 0:
+                d2 = _d2_vert_py(qz0, uz, lz, hz, statics[p])
+            else:
+                d2 = _d2_py(v[12:15], v[15:18], (lx, ly, lz), (hx, hy, hz))
+        else:
+            x0, y0, ux, uy = links[j]
+            if n_done:
+                # before the exact work, a second lower bound: the gap along the line's
+                # normal (a separating axis the bounding boxes miss for slanted links)
+                length = sqrt(ux * ux + uy * uy)
+                nx, ny = -uy / length, ux / length
+                off = nx * x0 + ny * y0
+                a_, b_, c_, d_ = nx * lx, nx * hx, ny * ly, ny * hy
+                cmin = (a_ if a_ < b_ else b_) + (c_ if c_ < d_ else d_)
+                cmax = (a_ if a_ > b_ else b_) + (c_ if c_ > d_ else d_)
+                gn = cmin - off if cmin > off else (off - cmax if off > cmax else 0.0)
+                lb = sqrt(gn * gn + statics[p])
+                if lb > slack and lb - radii[j] - slack > best:
+                    continue
+            if ux != 0 and uy != 0:
+                d2 = _d2_flat_py(x0, y0, ux, uy, lx, hx, ly, hy, statics[p])
+            else:
+                d2 = _d2_py(v[6 * j:6 * j + 3], v[6 * j + 3:6 * j + 6], (lx, ly, lz), (hx, hy, hz))
+        s = sqrt(d2)
+        if s == 0:                 # the axis meets the box: the general inside depth
+            s = _inside_depth_py(v[6 * j:6 * j + 3], v[6 * j + 3:6 * j + 6], (lx, ly, lz), (hx, hy, hz))
+        n_done += 1
+        # the general rule, per link: the first box of the smallest signed distance
+        sj, kj = pick[j]
+        if s < sj or (s == sj and k < kj):
+            pick[j] = (s, k)
+        c = s - radii[j]
+        if c < best:
+            best = c
+    # over links, the first of the smallest clearance (links without a computed pair
+    # are larger than the minimum)
+    out = None
+    for j in range(3):
+        s, k = pick[j]
+        c = s - radii[j]
+        if out is None or c < out[0]:
+            out = (c, j, k)
+    return out
+
+
+def _excess_np(q, lo, hi):
+    """``q - clip(q, lo, hi)``, as the general kernel writes it."""
+    return q - np.clip(q, lo, hi)
+
+
+def _d2_flat_np(x0, y0, ux, uy, lx, hx, ly, hy, static):
+    """:func:`_segment_box_dist2` of segments moving along x and y with z static (its
+    excess² ``static``, a number), on (m,) columns: the same operations, so the same
+    bits, on (6, m) candidate arrays instead of (m, 6) ones."""
+    m = len(x0)
+    T = np.empty((6, m))
+    T[0], T[1] = 0.0, 1.0
+    with np.errstate(divide="ignore", invalid="ignore"):
+        np.divide(lx - x0, ux, out=T[2])
+        np.divide(hx - x0, ux, out=T[3])
+        np.divide(ly - y0, uy, out=T[4])
+        np.divide(hy - y0, uy, out=T[5])
+    T[2:] = np.fmin(np.fmax(T[2:], 0.0), 1.0)
+    Ex = _excess_np(x0 + T * ux, lx, hx)
+    Ey = _excess_np(y0 + T * uy, ly, hy)
+    g = Ex * ux + Ey * uy
+    f = Ex * Ex + Ey * Ey
+    ta = np.max(np.where(g <= 0, T, -1.0), axis=0)
+    tb = np.min(np.where(g >= 0, T, 2.0), axis=0)
+    has_a, has_b = ta >= 0, tb <= 1
+    ta, tb = np.where(has_a, ta, 0.0), np.where(has_b, tb, 1.0)
+    ga = _excess_np(x0 + ta * ux, lx, hx) * ux + _excess_np(y0 + ta * uy, ly, hy) * uy
+    gb = _excess_np(x0 + tb * ux, lx, hx) * ux + _excess_np(y0 + tb * uy, ly, hy) * uy
+    denom = gb - ga
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t_lin = ta - (tb - ta) * ga / denom
+    t_star = np.where((tb > ta) & (denom > 0), np.clip(t_lin, ta, tb), tb)
+    t_star = np.where(has_b, np.where(has_a, t_star, 0.0), 1.0)
+    ex = _excess_np(x0 + t_star * ux, lx, hx)
+    ey = _excess_np(y0 + t_star * uy, ly, hy)
+    return np.minimum(ex * ex + ey * ey, f.min(axis=0)) + static
+
+
+def _d2_vert_np(z0, uz, lz, hz, static):
+    """:func:`_segment_box_dist2` of segments moving along z with x and y static
+    (their summed excess² ``static``, (m,)), on (m,) columns: the same bits."""
+    m = len(z0)
+    T = np.empty((4, m))
+    T[0], T[1] = 0.0, 1.0
+    with np.errstate(divide="ignore", invalid="ignore"):
+        np.divide(lz - z0, uz, out=T[2])
+        np.divide(hz - z0, uz, out=T[3])
+    T[2:] = np.fmin(np.fmax(T[2:], 0.0), 1.0)
+    E = _excess_np(z0 + T * uz, lz, hz)
+    g = E * uz
+    f = E * E
+    ta = np.max(np.where(g <= 0, T, -1.0), axis=0)
+    tb = np.min(np.where(g >= 0, T, 2.0), axis=0)
+    has_a, has_b = ta >= 0, tb <= 1
+    ta, tb = np.where(has_a, ta, 0.0), np.where(has_b, tb, 1.0)
+    ga = _excess_np(z0 + ta * uz, lz, hz) * uz
+    gb = _excess_np(z0 + tb * uz, lz, hz) * uz
+    denom = gb - ga
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t_lin = ta - (tb - ta) * ga / denom
+    t_star = np.where((tb > ta) & (denom > 0), np.clip(t_lin, ta, tb), tb)
+    t_star = np.where(has_b, np.where(has_a, t_star, 0.0), 1.0)
+    e = _excess_np(z0 + t_star * uz, lz, hz)
+    return np.minimum(e * e, f.min(axis=0)) + static
+
+
+def _gap(a_lo, a_hi, lo, hi):
+    """max(lo - a_hi, a_lo - hi, 0): the gap of intervals [a_lo, a_hi] to [lo, hi]
+    (for a point ``a_lo == a_hi`` its excess, as magnitude, exactly)."""
+    return np.maximum(np.maximum(lo - a_hi, a_lo - hi), 0.0)
+
+
+def _clearance_many(st: _Structure, B: BoxArrays, th, shape) -> ConfigurationClearance:
+    """Many configurations (``th``: the broadcast joint arrays of shape ``shape``),
+    block by block like the general path (:func:`min_clearance_over_boxes`), whose
+    blocks decide which axes its kernel treats as moving: a block where a link
+    does not move as the fast kernels assume (an axis static for every
+    configuration of it, non-finite joints) takes the general kernel for that link."""
+    n = int(np.prod(shape))
+    nb = len(B.lo)
+    if nb == 0:
+        return ConfigurationClearance(np.full(shape, np.inf), np.zeros(shape, dtype=np.intp),
+                                      np.full(shape, -1, dtype=np.intp))
+    values = st.numpy_fn(*th)
+    cols = [np.broadcast_to(np.asarray(v, dtype=float), shape).reshape(-1) for v in values]
+    flat = [t.reshape(-1) for t in th]
+    radii = st.radii
+    best = np.empty(n)
+    link = np.empty(n, dtype=np.intp)
+    box = np.empty(n, dtype=np.intp)
+    lo_l, hi_l = B.lo.tolist(), B.hi.tolist()
+    for s in range(0, n, _BLOCK):
+        blk = slice(s, s + _BLOCK)
+        c = [v[blk] for v in cols]
+        m = len(c[0])
+        finite = bool(np.all(np.isfinite(flat[0][blk])) and np.all(np.isfinite(flat[1][blk]))
+                      and np.all(np.isfinite(flat[2][blk])))
+        with np.errstate(invalid="ignore"):      # inf - inf: non-finite joints, the general path's then
+            u = [[c[6 * j + 3 + i] - c[6 * j + i] for i in range(3)] for j in range(3)]
+        fast = [finite and bool(np.any(u[j][0] != 0) and np.any(u[j][1] != 0)) for j in (0, 1)]
+        fast.append(finite and not np.any(u[2][0] != 0) and not np.any(u[2][1] != 0)
+                    and bool(np.any(u[2][2] != 0)))
+        per_link = [None, None, None]          # (box, clearance) per link
+        ub = np.full(m, np.inf)                # an upper bound of the clearance
+        for j in range(3):
+            if not fast[j]:
+                p0 = np.stack(c[6 * j:6 * j + 3], axis=-1)
+                p1 = np.stack(c[6 * j + 3:6 * j + 6], axis=-1)
+                cj, kj = min_clearance_over_boxes(p0, p1, radii[j], B)
+                per_link[j] = (kj, cj)
+                ub = np.fmin(ub, cj)
+        keys = {}
+        if fast[0] or fast[1]:
+            # the links' end points (x, y), and their bounding boxes
+            ends = {j: (c[6 * j], c[6 * j + 1], c[6 * j + 3], c[6 * j + 4]) for j in (0, 1) if fast[j]}
+            bbox = {j: (np.minimum(e[0], e[2]), np.maximum(e[0], e[2]), np.minimum(e[1], e[3]),
+                        np.maximum(e[1], e[3])) for j, e in ends.items()}
+            # the unit normal of each link's line and the line's offset along it
+            normal = {}
+            for j in ends:
+                length = np.hypot(u[j][0], u[j][1])
+                nx, ny = -u[j][1] / length, u[j][0] / length
+                normal[j] = (nx, ny, nx * ends[j][0] + ny * ends[j][1])
+        if fast[2]:
+            qx, qy, qz0, qz1 = c[12], c[13], c[14], c[17]
+            q_zlo, q_zhi = np.minimum(qz0, qz1), np.maximum(qz0, qz1)
+        statics = {}
+        for k in range(nb):
+            (lx, ly, lz), (hx, hy, hz) = lo_l[k], hi_l[k]
+            if fast[2]:
+                ex, ey = _gap(qx, qx, lx, hx), _gap(qy, qy, ly, hy)
+                sq = ex * ex + ey * ey            # the kernel's static part, exactly
+                gz = _gap(q_zlo, q_zhi, lz, hz)
+                lb = np.sqrt(sq + gz * gz)
+                keys[2, k] = np.where(lb > _SLACK, lb - radii[2] - _SLACK, -np.inf)
+                statics[2, k] = sq
+            for j in (0, 1):
+                if not fast[j]:
+                    continue
+                z = st.z[j]
+                ez = z - min(max(z, lz), hz)
+                ez2 = ez * ez
+                statics[j, k] = ez2
+                # the horizontal distance is at least the gap along x, y (the bounding
+                # boxes) and along the line's normal (separating axes); when all are 0
+                # the segment crosses the footprint and the distance is the vertical gap
+                xl, xh, yl, yh = bbox[j]
+                gx, gy = _gap(xl, xh, lx, hx), _gap(yl, yh, ly, hy)
+                g2 = gx * gx + gy * gy
+                nx, ny, off = normal[j]
+                ax, bx, ay, by = nx * lx, nx * hx, ny * ly, ny * hy
+                gn = _gap(np.minimum(ax, bx) + np.minimum(ay, by), np.maximum(ax, bx) + np.maximum(ay, by),
+                          off, off)
+                lb = np.sqrt(np.maximum(g2, gn * gn) + ez2)
+                keys[j, k] = np.where(lb > _SLACK, lb - radii[j] - _SLACK, -np.inf)
+        sd = {j: np.full((m, nb), np.inf) for j in range(3) if fast[j]}
+
+        def exact(j, k, idx):
+            """The general kernel's signed distance of pair (j, k) at rows ``idx`` (None: all)."""
+            (lx, ly, lz), (hx, hy, hz) = lo_l[k], hi_l[k]
+            sel = slice(None) if idx is None else idx
+            if j == 2:
+                d2 = _d2_vert_np(c[14][sel], u[2][2][sel], lz, hz, statics[2, k][sel])
+            else:
+                d2 = _d2_flat_np(c[6 * j][sel], c[6 * j + 1][sel], u[j][0][sel], u[j][1][sel],
+                                 lx, hx, ly, hy, statics[j, k])
+            dk = np.sqrt(d2)
+            hit = dk == 0
+            if np.any(hit):                 # the axis meets the box: the general inside depth
+                rows = np.flatnonzero(hit) if idx is None else idx[hit]
+                P0 = np.stack([v[rows] for v in c[6 * j:6 * j + 3]], axis=-1)
+                P1 = np.stack([v[rows] for v in c[6 * j + 3:6 * j + 6]], axis=-1)
+                dk[hit] = _inside_depth(P0, P1, B.lo[k], B.hi[k])
+            sd[j][sel, k] = dk
+            return dk
+
+        pairs = list(keys)
+        if pairs:
+            # first the pair of the smallest lower bound of each configuration: its
+            # clearance bounds the minimum from above, much closer than ``ub``
+            first = np.argmin(np.stack([keys[p] for p in pairs]), axis=0)
+            for i, (j, k) in enumerate(pairs):
+                idx = np.flatnonzero(first == i)
+                if idx.size:
+                    ub[idx] = np.fmin(ub[idx], exact(j, k, idx) - radii[j])
+            # then every other pair that may reach it
+            for i, (j, k) in enumerate(pairs):
+                idx = np.flatnonzero((keys[j, k] <= ub) & (first != i))
+                if idx.size > m // 2:       # most of them: all rows, no gathering (exact everywhere)
+                    exact(j, k, None)
+                elif idx.size:
+                    exact(j, k, idx)
+        for j in sd:
+            kj = np.argmin(sd[j], axis=1)          # the first box of the smallest
+            bj = sd[j][np.arange(m), kj]
+            kj[bj == np.inf] = -1
+            per_link[j] = (kj, bj - radii[j])
+        # over links, the first of the smallest clearance (strict <, like the general path)
+        k_, b_ = per_link[0]
+        l_ = np.zeros(m, dtype=np.intp)
+        for j in (1, 2):
+            kj, cj = per_link[j]
+            better = cj < b_
+            b_ = np.where(better, cj, b_)
+            l_ = np.where(better, j, l_)
+            k_ = np.where(better, kj, k_)
+        best[blk], link[blk], box[blk] = b_, l_, k_
+    return ConfigurationClearance(best.reshape(shape), link.reshape(shape), box.reshape(shape))
 
 
 class CSpaceSlice(NamedTuple):
@@ -545,10 +1225,18 @@ def gap_z(z0, z1, lo, hi):
 
 
 def vertical_clearance(dxy, dz, radius):
-    """min over boxes of sqrt(dxy² + dz²) - radius, broadcasting (..., B) -> (...)."""
-    if dxy.shape[-1] == 0:
-        return np.full(np.broadcast_shapes(dxy.shape, dz.shape)[:-1], np.inf)
-    return np.sqrt(dxy * dxy + dz * dz).min(axis=-1) - radius
+    """min over boxes of sqrt(dxy² + dz²) - radius, broadcasting (..., B) -> (...).
+
+    One box at a time, the minimum of the squares before the one square root (the
+    same numbers: the root is monotonic): the (..., B) temporaries of a broadcast
+    over the grid's layers would be a gigabyte at 5 mm cells."""
+    shape = np.broadcast_shapes(dxy.shape, dz.shape)
+    best = np.full(shape[:-1], np.inf)
+    for k in range(shape[-1]):
+        np.minimum(best, dxy[..., k] * dxy[..., k] + dz[..., k] * dz[..., k], out=best)
+    np.sqrt(best, out=best)
+    best -= radius
+    return best
 
 
 #: (configuration, box) pairs whose cheap distance bound exceeds the margin

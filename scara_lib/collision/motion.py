@@ -53,7 +53,7 @@ from ..kinematics import Scara, as_robot
 from .clearance import MOVING_LINKS, as_box_arrays, configuration_clearance
 
 __all__ = ["MotionCheck", "Worst", "TIE", "verify_motion", "max_point_speed", "samples_needed", "certify_motions",
-           "certify_segments", "MIN_TOLERANCE", "MAX_SAMPLES", "CHUNK"]
+           "certify_segments", "certify_pairs", "MIN_TOLERANCE", "MAX_SAMPLES", "CHUNK"]
 
 #: configurations evaluated per chunk: bounds memory whatever the path length
 #: and the tolerance
@@ -118,6 +118,17 @@ def max_point_speed(robot: Scara) -> tuple[float, float]:
     return R1, R2
 
 
+def _sample_counts(robot, q_a, q_b, tolerance):
+    """``(move, n)``: the largest displacement of a link point along each segment and its step
+    count as floats, unchecked (:func:`samples_needed` checks the total)."""
+    R1, R2 = max_point_speed(robot)
+    dq = np.abs(np.asarray(q_b, dtype=float) - np.asarray(q_a, dtype=float))
+    move = dq[..., 0] * R1 + dq[..., 1] * R2 + dq[..., 2]
+    # (rounding of move / tolerance can leave move / n above tolerance by one
+    # ulp, 1e-16 relative: far below anything the bound resolves)
+    return move, np.maximum(np.ceil(move / tolerance), 1.0)
+
+
 def samples_needed(robot: Scara, q_a, q_b, tolerance: float) -> np.ndarray:
     """Steps per segment so that no link point moves more than ``tolerance`` per step.
 
@@ -150,12 +161,7 @@ def samples_needed(robot: Scara, q_a, q_b, tolerance: float) -> np.ndarray:
     [13, 1]
     """
     tolerance = check_tolerance(tolerance)
-    R1, R2 = max_point_speed(robot)
-    dq = np.abs(np.asarray(q_b, dtype=float) - np.asarray(q_a, dtype=float))
-    move = dq[..., 0] * R1 + dq[..., 1] * R2 + dq[..., 2]
-    # (rounding of move / tolerance can leave move / n above tolerance by one
-    # ulp, 1e-16 relative: far below anything the bound resolves)
-    n = np.maximum(np.ceil(move / tolerance), 1.0)
+    move, n = _sample_counts(robot, q_a, q_b, tolerance)
     total = float(np.sum(n)) if n.size else 0.0
     if not math.isfinite(total) or total > MAX_SAMPLES:
         worst = int(np.argmax(n)) if n.ndim else 0
@@ -384,7 +390,8 @@ def verify_motion(robot: Scara, boxes, joints, *, tolerance: float = 5e-4) -> Mo
 
 # ---------------------------------------------------------------- certifying straight motions
 def certify_motions(evaluate, n: np.ndarray, delta: np.ndarray, low: np.ndarray, threshold: float, *,
-                    need: np.ndarray | None = None, width: int = 1) -> np.ndarray:
+                    need: np.ndarray | None = None, width: int = 1, reduced: bool = False,
+                    per_motion: int = 0) -> np.ndarray:
     """Which straight joint motions keep every one of :func:`verify_motion`'s samples ``>= threshold``.
 
     The one certifier of the library: the safe masks of the dual grid and of the
@@ -419,6 +426,14 @@ def certify_motions(evaluate, n: np.ndarray, delta: np.ndarray, low: np.ndarray,
     width : int
         Values ``evaluate`` holds per motion and sample (``prod(T)`` times its own
         inner loop), to size the chunks (memory stays bounded).
+    reduced : bool
+        ``evaluate(e, s)`` returns the minimum over the samples already, shape
+        ``(len(e), *T)``: only the minimum is used, and an evaluator that can
+        take it before the trailing axes are formed saves their product with
+        the samples (the quill's layers, :mod:`scara_lib.collision.swept`).
+    per_motion : int
+        Values ``evaluate`` holds per motion whatever the number of samples
+        (with ``reduced``), to size the chunks.
 
     Returns
     -------
@@ -442,12 +457,14 @@ def certify_motions(evaluate, n: np.ndarray, delta: np.ndarray, low: np.ndarray,
         j = np.clip(np.rint(i[None, :] * nt[:, None] / m).astype(np.int64), 1, np.maximum(nt - 1, 1)[:, None])
         inner = nt > 1                                      # a single step has no inner sample
         cmin = low[todo].copy()
-        rows = max(1, CHUNK // ((m - 1) * max(1, width)))
+        rows = max(1, CHUNK // ((m - 1) * max(1, width) + max(0, per_motion)))
         for b in range(0, todo.size, rows):
             sl = slice(b, b + rows)
             cl = evaluate(todo[sl], j[sl] / nt[sl, None])
-            cl = np.where(inner[sl].reshape((-1, 1) + (1,) * len(trailing)), cl, np.inf)
-            cmin[sl] = np.minimum(cmin[sl], cl.min(axis=1))
+            if not reduced:
+                cl = cl.min(axis=1)
+            cl = np.where(inner[sl].reshape((-1,) + (1,) * len(trailing)), cl, np.inf)
+            cmin[sl] = np.minimum(cmin[sl], cl)
         gaps = np.diff(np.concatenate([np.zeros((todo.size, 1), np.int64), j, nt[:, None]], axis=1), axis=1)
         slack = (delta[todo] * gaps.max(axis=1) / (2 * nt)).reshape((-1,) + (1,) * len(trailing))
         nd = need[todo]
@@ -513,14 +530,82 @@ def certify_segments(robot: Scara, boxes, q_from, q_to, *, margin: float = 0.0, 
         if clearance_to.shape != (M,):
             raise _checks.InputError(f"clearance_to must have one value per motion, shape ({M},), "
                                      f"got {clearance_to.shape}")
+    return _certify(robot, B, q_a, q_b, clearance_from, clearance_to, margin, tolerance)
+
+
+def _certify(robot, B, q_a, q_b, clearance_from, clearance_to, margin, tolerance):
+    """The verdicts of motions ``q_a -> q_b``, checked arguments: ``q_a`` (3,) (one start for
+    all) or (M, 3) (one each), ``q_b`` (M, 3), the ends' clearances (M,) or scalars."""
     R1, R2 = max_point_speed(robot)
     dq = np.abs(q_b - q_a)
     delta = dq[:, 0] * R1 + dq[:, 1] * R2 + dq[:, 2]
+    one = q_a.ndim == 1
 
     def evaluate(e, s):
-        cfg = q_a + s[..., None] * (q_b[e] - q_a)[:, None, :]
+        a = q_a if one else q_a[e][:, None, :]
+        cfg = a + s[..., None] * (q_b[e] - (q_a if one else q_a[e]))[:, None, :]
         return configuration_clearance(robot, B, cfg[..., 0], cfg[..., 1], cfg[..., 2]).clearance
 
     low = np.minimum(clearance_from, clearance_to)
     return certify_motions(evaluate, samples_needed(robot, np.broadcast_to(q_a, q_b.shape), q_b, tolerance), delta,
                            low, margin + tolerance / 2)
+
+
+def certify_pairs(robot: Scara, boxes, q_from, q_to, clearance_from, clearance_to, *, margin: float = 0.0,
+                  tolerance: float = 5e-4) -> np.ndarray:
+    """Which straight joint-space motions ``q_from[m] -> q_to[m]`` keep ``margin``:
+    :func:`certify_segments` with a start of its own for each motion, the same verdicts
+    (the same arithmetic, motion by motion), decided in one batch.
+
+    Parameters
+    ----------
+    robot : Scara
+    boxes : Scene, sequence of Box or BoxArrays
+    q_from, q_to : (M, 3) array_like
+    clearance_from, clearance_to : (M,) array_like
+        The exact clearances of the ends (:func:`configuration_clearance`).
+    margin, tolerance : float
+        Metres.
+
+    Returns
+    -------
+    ndarray of bool, (M,)
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from scara_lib import load_robot, Box
+    >>> from scara_lib.collision import configuration_clearance
+    >>> robot = load_robot("cobra600")
+    >>> wall = Box((0.62, -0.5, 0.0), (0.7, 0.5, 0.6), "wall")
+    >>> qa, qb = np.array([[-0.5, 0.0, 0.0], [-0.5, 0.0, 0.0]]), np.array([[0.5, 0.0, 0.0], [-0.5, 1.0, 0.0]])
+    >>> cl = lambda q: configuration_clearance(robot, [wall], *q.T).clearance
+    >>> certify_pairs(robot, [wall], qa, qb, cl(qa), cl(qb)).tolist()
+    [False, True]
+    """
+    as_robot(robot)
+    B = as_box_arrays(boxes)
+    q_a = _checks.joints(q_from, "q_from", min_rows=0)
+    q_b = _checks.joints(q_to, "q_to", min_rows=0)
+    if q_a.shape != q_b.shape:
+        raise _checks.InputError(f"q_from and q_to must have the same shape (M, 3), got {q_a.shape} and {q_b.shape}")
+    margin = _checks.real(margin, "margin", unit="metres")
+    tolerance = check_tolerance(tolerance)
+    M = len(q_b)
+    ends = []
+    for name, v in (("clearance_from", clearance_from), ("clearance_to", clearance_to)):
+        v = _checks.float_array(v, name)
+        if v.shape != (M,):
+            raise _checks.InputError(f"{name} must have one value per motion, shape ({M},), got {v.shape}")
+        ends.append(v)
+    if M == 0:
+        return np.zeros(0, dtype=bool)
+    # samples_needed refuses a batch over MAX_SAMPLES in total: cut the batch where the
+    # running count of samples would pass half of it (a single motion over it still raises)
+    n = _sample_counts(robot, q_a, q_b, tolerance)[1]
+    cut = np.searchsorted(np.cumsum(n), np.arange(1, int(n.sum() // (MAX_SAMPLES // 2)) + 1) * (MAX_SAMPLES // 2))
+    out = np.zeros(M, dtype=bool)
+    for lo, hi in zip(np.r_[0, cut], np.r_[cut, M]):
+        if hi > lo:
+            out[lo:hi] = _certify(robot, B, q_a[lo:hi], q_b[lo:hi], ends[0][lo:hi], ends[1][lo:hi], margin, tolerance)
+    return out

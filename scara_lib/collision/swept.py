@@ -33,7 +33,7 @@ from .clearance import (arm_clearance, gap_z, min_clearance_over_boxes, moving_l
                         rect_distance, vertical_clearance)
 from .motion import check_tolerance, certify_motions, max_point_speed, samples_needed
 
-__all__ = ["SafeMasks", "safe_cell_masks", "safe_node_masks", "node_clearance"]
+__all__ = ["SafeMasks", "safe_cell_masks", "safe_cell_arrays", "safe_node_masks", "node_clearance"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -93,15 +93,19 @@ def _planar_moves(robot, B: BoxArrays, qa, qb, z, low_arm, low_quill, need, thr,
         cfg = along(e, s)
         return arm_clearance(robot, B, cfg[..., 0], cfg[..., 1], thr)
 
-    def quill_at(e, s):
+    def quill_min(e, s):
+        """min over the samples s of the quill's clearance, (len, T).  The layers differ
+        only by dz, which the samples do not change, and sqrt(dxy² + dz²) rises with dxy:
+        the minimum over the samples is taken on dxy first (the same numbers, bit for
+        bit, since every rounding step is monotonic), sparing the (len, m, T, B) product."""
         cfg = along(e, s)
         ee = robot.fk(cfg[..., 0], cfg[..., 1], 0.0)
-        dxy = rect_distance(ee[..., 0], ee[..., 1], B.lo, B.hi)                        # (len, m, B)
-        return vertical_clearance(dxy[:, :, None, :], dz[None, None], r_q)            # (len, m, T)
+        dxy = rect_distance(ee[..., 0], ee[..., 1], B.lo, B.hi).min(axis=1)            # (len, B)
+        return vertical_clearance(dxy[:, None, :], dz[None], r_q)                     # (len, T)
 
     arm_ok = certify_motions(arm_at, n, delta, low_arm, thr, need=need.any(axis=1))
-    return certify_motions(quill_at, n, delta, low_quill, thr, need=need & arm_ok[:, None],
-                           width=len(z) * max(1, len(B.lo)))
+    return certify_motions(quill_min, n, delta, low_quill, thr, need=need & arm_ok[:, None], reduced=True,
+                           width=max(1, len(B.lo)), per_motion=len(z) * max(1, len(B.lo)))
 
 
 def _vertical_moves(robot, B: BoxArrays, x, y, z, low, need, thr, tolerance):
@@ -111,10 +115,16 @@ def _vertical_moves(robot, B: BoxArrays, x, y, z, low, need, thr, tolerance):
     if E == 0 or T1 == 0:
         return np.zeros(need.shape, dtype=bool)
     q_lo, q_hi, r_q = quill_span(robot)
-    dxy = rect_distance(np.asarray(x, float), np.asarray(y, float), B.lo, B.hi)      # (E, B)
     step = np.abs(np.diff(z))                                                         # (T - 1,): |Δd| = |Δz|
+    # certify_motions' own first test, taken here on the whole (E, T - 1) array: most moves
+    # are far from every box and pass it, and only the others need index arrays
+    need = need & (low >= thr)
+    ok = need & (low - step / 2 >= thr)
+    ee, tt = np.nonzero(need & ~ok)
+    if not ee.size:
+        return ok
+    dxy = rect_distance(np.asarray(x, float), np.asarray(y, float), B.lo, B.hi)      # (E, B)
     # one "motion" per (column, layer pair): flattened, the trailing axis gone
-    ee, tt = np.nonzero(need)
     n = np.maximum(np.ceil(step[tt] / tolerance), 1).astype(np.int64)
     za, zb = z[tt], z[tt + 1]
 
@@ -122,10 +132,25 @@ def _vertical_moves(robot, B: BoxArrays, x, y, z, low, need, thr, tolerance):
         zs = za[e][:, None] + s * (zb[e] - za[e])[:, None]                            # (len, m)
         return vertical_clearance(dxy[ee[e]][:, None, :], gap_z(zs + q_lo, zs + q_hi, B.lo, B.hi), r_q)
 
-    ok = np.zeros(need.shape, dtype=bool)
-    if ee.size:
-        ok[ee, tt] = certify_motions(quill_at, n, step[tt], low[ee, tt], thr, width=max(1, len(B.lo)))
+    ok[ee, tt] = certify_motions(quill_at, n, step[tt], low[ee, tt], thr, width=max(1, len(B.lo)))
     return ok
+
+
+def _quill_inside(x, y, z0, z1, B: BoxArrays):
+    """Signed distance ``sd`` of vertical segments ``(x, y, z0..z1)`` (n,) to the nearest box,
+    for segments that meet a box (n,).
+
+    Inside a box ``φ`` is the largest of the six face excesses; along a vertical axis the
+    four of x and y are constant and the two of z form a V whose bottom is the box's
+    mid-height, clipped to the segment: ``sd = max(φ_xy, φ_z(clip(mid, z0, z1)))``.  For a
+    box the segment misses the same expression is its positive L∞ distance, which never
+    wins the minimum against the box it meets (``sd <= 0``)."""
+    lo, hi = B.lo[None], B.hi[None]                                                   # (1, B, 3)
+    x, y, z0, z1 = (v[:, None] for v in (x, y, z0, z1))
+    phi_xy = np.maximum(np.maximum(lo[..., 0] - x, x - hi[..., 0]), np.maximum(lo[..., 1] - y, y - hi[..., 1]))
+    zc = np.clip((lo[..., 2] + hi[..., 2]) / 2, z0, z1)
+    phi_z = np.maximum(lo[..., 2] - zc, zc - hi[..., 2])
+    return np.maximum(phi_xy, phi_z).min(axis=1)
 
 
 def safe_cell_masks(robot: Scara, grid: WorkspaceGrid, boxes, ik: ColumnIK, band: np.ndarray, *,
@@ -150,6 +175,18 @@ def safe_cell_masks(robot: Scara, grid: WorkspaceGrid, boxes, ik: ColumnIK, band
         ``free`` (2, F, C, H), ``edges`` (2, 6, F, C, H), ``swing`` (F, C, H),
         ``clearance`` (2, F, C, H).
     """
+    free, edges, swing, cl = safe_cell_arrays(robot, grid, boxes, ik, band, margin=margin, tolerance=tolerance)
+    tolerance = check_tolerance(tolerance)
+    return SafeMasks(free=free, edges=edges, swing=swing, clearance=cl, margin=float(margin),
+                     tolerance=float(tolerance))
+
+
+def safe_cell_arrays(robot: Scara, grid: WorkspaceGrid, boxes, ik: ColumnIK, band: np.ndarray, *,
+                     margin: float = 0.0, tolerance: float = 5e-4) -> tuple[np.ndarray, ...]:
+    """:func:`safe_cell_masks` as four writeable arrays ``(free, edges, swing, clearance)``
+    (the same parameters, the same shapes), which
+    :func:`~scara_lib.planners.dual_grid.dual_grid` owns and edits without copying them
+    (hundreds of MB at 5 mm cells)."""
     as_robot(robot)
     tolerance = check_tolerance(tolerance)
     B = as_box_arrays(boxes)
@@ -164,39 +201,58 @@ def safe_cell_masks(robot: Scara, grid: WorkspaceGrid, boxes, ik: ColumnIK, band
     X, Y = np.meshgrid(x_c, y_f)                                                       # (F, C)
     dxy = rect_distance(X, Y, B.lo, B.hi)                                             # (F, C, B)
     quill = vertical_clearance(dxy[:, :, None, :], gap_z(z_h + q_lo, z_h + q_hi, B.lo, B.hi)[None, None], r_q)
-    inside = np.argwhere(quill <= -r_q)              # the axis meets a box: its exact (negative) value
-    if inside.size:
-        f_in, c_in, h_in = inside.T
-        base = np.stack([X[f_in, c_in], Y[f_in, c_in], z_h[h_in]], axis=-1)
-        quill[f_in, c_in, h_in] = min_clearance_over_boxes(base + [0.0, 0.0, q_lo], base + [0.0, 0.0, q_hi], r_q,
-                                                           B)[0]
-    quill = np.where(ik.d_ok[None, None, :], quill, -np.inf)                          # (F, C, H)
+    # the axis meets a box: its exact (negative) value.  Only where the axis is over a box's
+    # footprint (dxy = 0) can it be; the columns first, so the layers of the others are not scanned
+    f_col, c_col = np.nonzero((dxy == 0).any(axis=-1)) if dxy.shape[-1] else (np.zeros(0, int),) * 2
+    i_col, h_in = np.nonzero(quill[f_col, c_col] <= -r_q)
+    f_in, c_in = f_col[i_col], c_col[i_col]
+    if f_in.size:
+        quill[f_in, c_in, h_in] = _quill_inside(X[f_in, c_in], Y[f_in, c_in], z_h[h_in] + q_lo, z_h[h_in] + q_hi,
+                                                B) - r_q
+    quill[:, :, ~ik.d_ok] = -np.inf                                                    # (F, C, H)
     cl = np.minimum(arm[..., None], quill[None])                                       # (2, F, C, H)
     free = cl >= thr
     edges = np.zeros((2, 6, F, C, H), dtype=bool)
-    # -- horizontal moves: along f (axis 0) and c (axis 1), elbow by elbow
+    # -- horizontal moves: along f (axis 0) and c (axis 1), elbow by elbow.  certify_motions'
+    # first test (both ends at least delta / 2 above the threshold: no sample between them is
+    # below it) decides most moves; it is taken here on the whole arrays, and only the
+    # columns it leaves open go to _planar_moves, in blocks (bounded gathers at any cell size)
+    R1, R2 = max_point_speed(robot)
+    q_low = quill.min(axis=-1) if H else np.full((F, C), np.inf)                       # (F, C)
+    rows = max(1, (1 << 18) // H)
     for axis in (0, 1):
         a = (slice(None), slice(0, F - 1), slice(None)) if axis == 0 else (slice(None), slice(None), slice(0, C - 1))
         b = (slice(None), slice(1, F), slice(None)) if axis == 0 else (slice(None), slice(None), slice(1, C))
         need = free[a] & free[b]                                                       # (2, F', C', H)
-        kk, ff, cc = np.nonzero(need.any(axis=-1))
-        fb, cb = (ff + 1, cc) if axis == 0 else (ff, cc + 1)
-        qa = np.stack([t1[kk, ff, cc], t2[kk, ff, cc]], axis=-1)
-        qb = np.stack([t1[kk, fb, cb], t2[kk, fb, cb]], axis=-1)
-        ok = np.zeros(need.shape, dtype=bool)
-        ok[kk, ff, cc] = _planar_moves(robot, B, qa, qb, z_h, np.minimum(arm[kk, ff, cc], arm[kk, fb, cb]),
-                                       np.minimum(quill[ff, cc], quill[fb, cb]), need[kk, ff, cc], thr, tolerance)
+        # the same arithmetic as _planar_moves' and certify_motions', so the same verdicts
+        half = (np.abs(t1[b] - t1[a]) * R1 + np.abs(t2[b] - t2[a]) * R2) / 2            # (2, F', C')
+        # a column pair passes at every layer when its lowest quill value does (x - half >= thr
+        # rises with x, rounding included): per layer only where that fails
+        q_col = np.minimum(q_low[a[1:]], q_low[b[1:]])                                  # (F', C')
+        fast = (np.minimum(arm[a], arm[b]) - half >= thr) & (q_col - half >= thr)       # (2, F', C')
+        ok = need & fast[..., None]
+        KK, FF, CC = np.nonzero((need & ~ok).any(axis=-1))
+        for s in range(0, KK.size, rows):
+            kk, ff, cc = KK[s:s + rows], FF[s:s + rows], CC[s:s + rows]
+            fb, cb = (ff + 1, cc) if axis == 0 else (ff, cc + 1)
+            qa = np.stack([t1[kk, ff, cc], t2[kk, ff, cc]], axis=-1)
+            qb = np.stack([t1[kk, fb, cb], t2[kk, fb, cb]], axis=-1)
+            ok[kk, ff, cc] = _planar_moves(robot, B, qa, qb, z_h, np.minimum(arm[kk, ff, cc], arm[kk, fb, cb]),
+                                           np.minimum(quill[ff, cc], quill[fb, cb]), need[kk, ff, cc], thr, tolerance)
         # one motion serves both directions of the move
         edges[(slice(None), move_index(axis, +1)) + a[1:]] = ok
         edges[(slice(None), move_index(axis, -1)) + b[1:]] = ok
-    # -- vertical moves: only the quill slides (links 1-2 keep their clearance, the cells')
+        del need, ok
+    # -- vertical moves: only the quill slides (links 1-2 keep their clearance, the cells'),
+    # so a move's verdict does not depend on the elbow: decided once for both matrices
+    need = [free[k, :, :, :-1] & free[k, :, :, 1:] for k in (0, 1)]
+    ok = _vertical_moves(robot, B, X.reshape(-1), Y.reshape(-1), z_h,
+                         np.minimum(quill[..., :-1], quill[..., 1:]).reshape(F * C, H - 1),
+                         (need[0] | need[1]).reshape(F * C, H - 1), thr, tolerance).reshape(F, C, H - 1)
     for k in (0, 1):
-        need = free[k, :, :, :-1] & free[k, :, :, 1:]
-        ok = _vertical_moves(robot, B, X.reshape(-1), Y.reshape(-1), z_h,
-                             np.minimum(quill[..., :-1], quill[..., 1:]).reshape(F * C, H - 1),
-                             need.reshape(F * C, H - 1), thr, tolerance).reshape(F, C, H - 1)
-        edges[k, move_index(2, +1), :, :, :-1] = ok
-        edges[k, move_index(2, -1), :, :, 1:] = ok
+        edges[k, move_index(2, +1), :, :, :-1] = ok & need[k]
+        edges[k, move_index(2, -1), :, :, 1:] = ok & need[k]
+    del need, ok
     # -- elbow changes: the swing through θ2 = 0 at the columns of the band
     swing = np.zeros((F, C, H), dtype=bool)
     ff, cc = np.nonzero(band & col_ok.all(axis=0))
@@ -205,8 +261,7 @@ def safe_cell_masks(robot: Scara, grid: WorkspaceGrid, boxes, ik: ColumnIK, band
         qb = np.stack([t1[1, ff, cc], t2[1, ff, cc]], axis=-1)
         swing[ff, cc] = _planar_moves(robot, B, qa, qb, z_h, np.minimum(arm[0, ff, cc], arm[1, ff, cc]),
                                       quill[ff, cc], free[0, ff, cc] & free[1, ff, cc], thr, tolerance)
-    return SafeMasks(free=free, edges=edges, swing=swing, clearance=cl, margin=float(margin),
-                     tolerance=float(tolerance))
+    return free, edges, swing, cl
 
 
 # ---------------------------------------------------------------- the joint grid

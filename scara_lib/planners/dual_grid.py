@@ -52,7 +52,7 @@ from .. import _checks, budget
 from ..collision.cells import cell_masks, pose_free
 from ..collision.clearance import configuration_clearance
 from ..collision.motion import certify_segments
-from ..collision.swept import safe_cell_masks
+from ..collision.swept import safe_cell_arrays
 from ..data import Scene
 from ..grid import MOVES, ColumnIK, Workspace, WorkspaceGrid, column_ik, discretize, move_index
 from ..kinematics import Elbow, IKReason, Scara
@@ -161,12 +161,14 @@ class DualGrid(_checks.ArrayEq):
 
     def joints_of(self, states: np.ndarray) -> np.ndarray:
         """(N, 3) joints of states ``(k, f, c, h)`` (N, 4)."""
-        k, f, c, h = np.asarray(states, dtype=np.int64).T
+        states = np.asarray(states, dtype=np.int64).reshape(-1, 4)
+        k, f, c, h = states.T
         joints = np.stack([self.ik.theta1[k, f, c], self.ik.theta2[k, f, c], self.ik.d[h]], axis=-1)
-        g = tuple(int(v) for v in self.workspace.goal_cell)
-        for i, st in enumerate(map(tuple, np.asarray(states).tolist())):
-            if st == self.start_state or st[1:] == g:
-                joints[i] = self.configuration(*st)
+        g = np.array([int(v) for v in self.workspace.goal_cell])
+        # only the start and the goal states are not their cell centres' IK
+        special = (states == self.start_state).all(axis=1) | (states[:, 1:] == g).all(axis=1)
+        for i in np.flatnonzero(special):
+            joints[i] = self.configuration(*(int(v) for v in states[i]))
         return joints
 
     def path_joints(self, states: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -238,11 +240,11 @@ def dual_grid(robot: Scara, scene: Scene, *, goal=None, start=None, crossover_de
     start_cl = float(configuration_clearance(robot, ws.boxes, *ws.start_q).clearance)
     problem = None
     if safe:
-        masks = safe_cell_masks(robot, grid, ws.boxes, ik, band, margin=margin, tolerance=tolerance)
-        free, cross, edges = masks.free.copy(), masks.swing.copy(), masks.edges.copy()
+        # the masks' own arrays, edited in place (copies would be hundreds of MB at 5 mm cells)
+        free, edges, cross, clearance = safe_cell_arrays(robot, grid, ws.boxes, ik, band, margin=margin,
+                                                          tolerance=tolerance)
         goal_cl = np.array([float(configuration_clearance(robot, ws.boxes, *q).clearance) for q in goal_q])
         goal_ok = goal_valid & (goal_cl >= thr)
-        clearance = masks.clearance.copy()
         clearance[s0] = start_cl
         for k in (0, 1):
             if goal_ok[k]:
@@ -273,13 +275,13 @@ def dual_grid(robot: Scara, scene: Scene, *, goal=None, start=None, crossover_de
                                           tolerance=tolerance)[0])
     if problem is None and not goals.any():
         problem = goal_problem(robot, ws.boxes, ws.goal, goal_ok, goal_reason)
-    dg = DualGrid(workspace=ws, ik=ik, free=free, goals=goals, cross=cross, edges=edges, band=band, goal_q=goal_q,
-                  goal_ok=goal_ok, start_clearance=start_cl, clearance=clearance, problem=problem, safe=safe, margin=float(margin),
-                  tolerance=float(tolerance), crossover_deg=float(crossover_deg))
+    parts = dict(workspace=ws, ik=ik, free=free, goals=goals, cross=cross, band=band, goal_q=goal_q,
+                 goal_ok=goal_ok, start_clearance=start_cl, clearance=clearance, problem=problem, safe=safe,
+                 margin=float(margin), tolerance=float(tolerance), crossover_deg=float(crossover_deg))
     if safe and (problem is None or problem[0] is not Unreached.START_BELOW_MARGIN):
-        edges = edges.copy()
-        _certify_around(robot, dg, edges, [s0] + [(k,) + g for k in (0, 1) if goal_ok[k]])
-        dg = DualGrid(**{**dg.__dict__, "edges": edges})
+        # certified on a grid without edges (a DualGrid makes its arrays read-only), in place
+        _certify_around(robot, DualGrid(edges=None, **parts), edges, [s0] + [(k,) + g for k in (0, 1) if goal_ok[k]])
+    dg = DualGrid(edges=edges, **parts)
     t2 = time.perf_counter()
     object.__setattr__(dg, "timings", _checks.FrozenMap({"discretisation": t1 - t0, "masks": t2 - t1}))
     return dg

@@ -30,9 +30,9 @@ its *end state* is free (a diagonal too: the motion between two cells is not
 checked, as the paper does not check the face moves either).  With
 ``safe=True`` the face moves and elbow changes are those of the safe masks
 (:func:`scara_lib.plan` with ``safe=True`` has the same graph) and a diagonal
-move is certified, as :func:`~scara_lib.verify_motion` would, the first time the
-search wants it (:func:`~scara_lib.collision.certify_segments`, batched per
-expanded state).
+move is certified, as :func:`~scara_lib.verify_motion` would, when the search first
+expands a state near it (:func:`~scara_lib.collision.certify_pairs`: every move out
+of a block of 8 x 8 x 8 cells in one batch).
 
 Examples
 --------
@@ -55,7 +55,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import _checks, budget
-from ..collision.motion import certify_segments
+from ..collision.motion import certify_pairs
 from ..data import Scene
 from ..grid import Workspace, WorkspaceGrid, moves_of
 from ..kinematics import Scara
@@ -90,7 +90,8 @@ class MetricPlanResult(PathResult):
         "euclidean" or "unit".
     switch_cost : float
     edge_checks : int
-        Safe mode: diagonal moves certified during the search.
+        Safe mode: diagonal moves certified during the search (a block of cells at a
+        time, so also moves out of states the search never expands).
     """
 
     cost: float
@@ -125,44 +126,72 @@ class MetricPlanResult(PathResult):
         return f"{self.label}: {super().summary()}"
 
 
-class _LazyMoves:
+class _BlockMoves:
     """The moves out of an expanded state that may be taken (the heap search's ``allowed``).
 
     Face moves: the dual grid's ``edges`` (safe mode, the seam).  Other moves:
-    certified lazily in safe mode; never across the θ1 seam."""
+    certified in safe mode; never across the θ1 seam.  The verdicts are the same as
+    one :func:`~scara_lib.collision.certify_segments` per expanded state would give
+    (the same arithmetic, motion by motion), but they are decided for a whole block
+    of ``BLOCK``³ cells the first time the search expands a state in it: a search
+    expands its states in patches, and one batch of a thousand motions costs about
+    what a batch of twenty does."""
+
+    BLOCK = 8
 
     def __init__(self, robot, dg: DualGrid, moves, fg):
-        self.robot, self.dg, self.moves, self.fg = robot, dg, moves, fg
+        self.robot, self.dg, self.moves, self.fg = robot, dg, np.asarray(moves), fg
+        self.blocks = {}
         self.checked = 0
+        self.Pn, (_, self.Cp, self.Hp) = fg.Pn, fg.padded        # plain integers: fg.Pn is a numpy product
 
     def __call__(self, s, move_ids):
-        k, f, c, h = (int(v) for v in self.fg.unflat([s])[0])
-        dg = self.dg
-        out = [False] * len(move_ids)
-        todo, targets, ends = [], [], []
-        q_a = None
-        for j, i in enumerate(move_ids):
-            if i < 6 and dg.edges is not None:
-                out[j] = bool(dg.edges[k, i, f, c, h])
-                continue
-            mf, mc, mh = self.moves[i]
-            n = (f + int(mf), c + int(mc), h + int(mh))
-            q_a = dg.configuration(k, f, c, h) if q_a is None else q_a
-            q_b = dg.configuration(k, *n)
-            if abs(q_b[0] - q_a[0]) > math.pi:
-                continue                                  # no move across the θ1 seam
-            if i < 6 or not dg.safe:
-                out[j] = True
-                continue
-            todo.append(j)
-            targets.append(q_b)
-            ends.append(dg.clearance[(k,) + n])
-        if todo:
-            self.checked += len(todo)
-            ok = certify_segments(self.robot, dg.workspace.boxes, q_a, np.array(targets), margin=dg.margin,
-                                  tolerance=dg.tolerance, clearance_from=dg.clearance[k, f, c, h], clearance_to=ends)
-            for j, v in zip(todo, ok):
-                out[j] = bool(v)
+        # the flat state's (k, f, c, h) in plain integers: fg.unflat costs 40 µs a call here
+        k, p = divmod(s, self.Pn)
+        f, r = divmod(p, self.Cp * self.Hp)
+        c, h = divmod(r, self.Hp)
+        f, c, h = f - 1, c - 1, h - 1
+        b = self.BLOCK
+        key = (k, f // b, c // b, h // b)
+        if key not in self.blocks:
+            self.blocks[key] = self._block(*key)
+        v = self.blocks[key][f % b, c % b, h % b]
+        return [bool(v[j]) for j in move_ids]
+
+    def _block(self, k, bf, bc, bh):
+        """Verdicts (BLOCK, BLOCK, BLOCK, M) of every move out of the block's free states
+        into a free state (the others are never asked for)."""
+        dg, moves, b = self.dg, self.moves, self.BLOCK
+        shape = np.array(dg.grid.shape)
+        out = np.zeros((b, b, b, len(moves)), dtype=bool)
+        lo = np.array([bf, bc, bh]) * b
+        cells = lo + np.argwhere(np.ones((b, b, b), bool))
+        cells = cells[(cells < shape).all(axis=1)]
+        cells = cells[dg.free[(k,) + tuple(cells.T)]]                               # (P, 3)
+        if not len(cells):
+            return out
+        at = cells - lo
+        if dg.edges is not None:                         # the face moves: the masks' (safe mode, the seam)
+            out[..., :6][tuple(at.T)] = dg.edges[(k, slice(0, 6)) + tuple(cells.T)]               # (P, 6)
+        n = cells[:, None, :] + moves[None]                                           # (P, M, 3)
+        ask = (n >= 0).all(axis=-1) & (n < shape).all(axis=-1)
+        ask[ask] = dg.free[(k,) + tuple(n[ask].T)]
+        if dg.edges is not None:
+            ask[:, :6] = False
+        r, j = np.nonzero(ask)
+        if not r.size:
+            return out
+        q_a = dg.joints_of(np.column_stack([np.full(len(cells), k), cells]))
+        q_b = dg.joints_of(np.column_stack([np.full(len(r), k), n[r, j]]))
+        verdict = ~(np.abs(q_b[:, 0] - q_a[r, 0]) > math.pi)                            # no move across the θ1 seam
+        if dg.safe:
+            cert = verdict & (j >= 6)
+            rc, tc = r[cert], n[r[cert], j[cert]]
+            verdict[cert] = certify_pairs(self.robot, dg.workspace.boxes, q_a[rc], q_b[cert],
+                                          dg.clearance[(k,) + tuple(cells[rc].T)], dg.clearance[(k,) + tuple(tc.T)],
+                                          margin=dg.margin, tolerance=dg.tolerance)
+            self.checked += int(cert.sum())
+        out[tuple(at[r].T) + (j,)] = verdict
         return out
 
 
@@ -260,7 +289,7 @@ def plan_metric(robot: Scara, scene: Scene, *, method: str = "astar", connectivi
         del idx, diff
     # the paper's model without a θ1 seam needs no check beyond the free states (a diagonal can
     # cross the seam where no face move does: the two columns of a corner straddle it)
-    lazy = _LazyMoves(robot, dg, moves, fg) if len(moves) > 6 and (
+    lazy = _BlockMoves(robot, dg, moves, fg) if len(moves) > 6 and (
         dg.safe or dg.edges is not None or diagonals_cross_seam(dg, moves)) else None
     out = heap_search(fg, costs=w, switch_cost=float(switch_cost), heuristic=h, allowed=lazy)
     t3 = time.perf_counter()

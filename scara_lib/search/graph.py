@@ -144,9 +144,13 @@ class FlatGraph:
         return v[(slice(None),) + tuple(slice(1, -1) for _ in self.padded)]
 
 
-def _pad(a: np.ndarray, lead: int) -> np.ndarray:
-    """Zero border of one cell around the grid axes (the last ones), ``lead`` axes kept."""
-    return np.pad(a, [(0, 0)] * lead + [(1, 1)] * (a.ndim - lead))
+def _padded(lead: tuple, padded: tuple) -> tuple[np.ndarray, tuple]:
+    """A False array of shape ``lead + padded`` and the index of its inner part (the grid).
+
+    Filled in place (``out[inner] = ...``): one copy of the grid, where ``np.pad`` then
+    ``np.moveaxis`` and a contiguous copy made up to three."""
+    out = np.zeros(lead + padded, dtype=bool)
+    return out, (slice(None),) * len(lead) + tuple(slice(1, -1) for _ in padded)
 
 
 def flat(graph: StateGraph) -> FlatGraph:
@@ -155,17 +159,24 @@ def flat(graph: StateGraph) -> FlatGraph:
     padded = tuple(n + 2 for n in shape)
     strides = np.array([int(np.prod(padded[d + 1:])) for d in range(len(shape))], dtype=np.int64)
     steps = (graph.moves @ strides).astype(np.int64)
-    allowed = _pad(graph.free, 1).reshape(-1)
-    goal = _pad(graph.goals & graph.free, 1).reshape(-1)
+    allowed, inner = _padded((K,), padded)
+    allowed[inner] = graph.free
+    goal, _ = _padded((K,), padded)
+    np.logical_and(graph.goals, graph.free, out=goal[inner])
     open_moves = None
     if graph.edges is not None:
-        # (K, M, *padded) -> (M, K, *padded) -> (M, K·Pn): row j is move j out of every state
-        open_moves = np.ascontiguousarray(np.moveaxis(_pad(graph.edges, 2), 1, 0)).reshape(len(steps), -1)
+        # (K, M, *shape) -> (M, K, *padded) -> (M, K·Pn): row j is move j out of every state
+        open_moves, inner_m = _padded((len(steps), K), padded)
+        open_moves[inner_m] = np.moveaxis(graph.edges, 1, 0)
+        open_moves = open_moves.reshape(len(steps), -1)
     linked = None
     if graph.linked is not None:
-        linked = _pad(graph.linked & graph.free[0] & graph.free[1], 0).reshape(-1)
+        linked, inner_l = _padded((), padded)
+        np.logical_and(graph.linked, graph.free[0], out=linked[inner_l])
+        linked[inner_l] &= graph.free[1]
+        linked = linked.reshape(-1)
     Pn = int(np.prod(padded))
     k, *idx = graph.start
     start = int(k) * Pn + int(np.dot(np.add(idx, 1), strides))
-    return FlatGraph(allowed=allowed, goal=goal, steps=steps, open_moves=open_moves, linked=linked, start=start,
-                     padded=padded, layers=K)
+    return FlatGraph(allowed=allowed.reshape(-1), goal=goal.reshape(-1), steps=steps, open_moves=open_moves,
+                     linked=linked, start=start, padded=padded, layers=K)

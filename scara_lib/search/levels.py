@@ -124,7 +124,6 @@ def bfs(allowed: np.ndarray, start: int, goal: np.ndarray, steps: np.ndarray, *,
     stopped : bool
         True when ``max_levels`` ended the fill.
     """
-    half = allowed.size // 2
     unvisited = allowed.copy()            # a blocked state counts as visited: never entered
     unvisited[start] = False
     if dist is not None:
@@ -132,39 +131,70 @@ def bfs(allowed: np.ndarray, start: int, goal: np.ndarray, steps: np.ndarray, *,
     this_level = np.array([start], dtype=np.int64)
     levels = [this_level]
     reached = bool(goal[start])
-    goal_states = np.flatnonzero(goal & allowed)
+    goal_states = np.flatnonzero(goal)
+    goal_states = goal_states[allowed[goal_states]]      # a blocked goal is never reached
+    if goal_states.size == 1:             # one goal state (the usual case): a lookup, not a gather (~30x)
+        g = int(goal_states[0])
+
+        def goal_reached():
+            return not unvisited[g]
+    else:
+        def goal_reached():
+            return not unvisited[goal_states].all()
     move_column = np.asarray(steps, dtype=np.int64)[:, None]
+    if linked is not None:                # the band over both layers: no ``state % half`` in the loop
+        half = allowed.size // 2
+        linked = np.concatenate([linked, linked])
     # region the level loop
     while not reached:
         if max_levels is not None and len(levels) > max_levels:
             return levels, False, True
         # Step 3: one move in every direction from every state of this level at once
         cand = move_column + this_level                     # row j: move j from every state
-        cand = cand[open_moves[:, this_level]] if open_moves is not None else cand.ravel()
-        next_level = unique_states(cand[unvisited[cand]])         # several parents may find the same state
+        new = unvisited[cand]                               # not reached yet, not blocked
+        if open_moves is not None:
+            new &= open_moves.take(this_level, axis=1)      # and the move itself allowed
+        next_level = unique_states(cand[new])               # several parents may find the same state
+        unvisited[next_level] = False
         if linked is not None and next_level.size:
             # the crossover band: the same cell in the other layer, the same value
-            here = next_level[linked[next_level % half]]
-            other = np.where(here >= half, here - half, here + half)
-            next_level = unique_states(np.concatenate([next_level, other[unvisited[other]]]))
+            next_level = with_partners(next_level, linked, unvisited, half)
         if next_level.size == 0:                            # Step 2: no state holds the value
             break
-        unvisited[next_level] = False
         if dist is not None:
             dist[next_level] = len(levels)
         levels.append(next_level)
         # finish the level, then stop: the values do not depend on the order of the scan
-        reached = bool(goal_states.size) and not unvisited[goal_states].all()
+        reached = goal_reached()
         this_level = next_level
     # endregion
     return levels, reached, False
+
+
+def with_partners(states: np.ndarray, linked: np.ndarray, unvisited: np.ndarray, half: int) -> np.ndarray:
+    """``states`` (sorted, just marked visited) and, where ``linked``, their unvisited partners in the other layer.
+
+    ``linked`` (S,) is the band over both layers.  The partners found are marked visited too;
+    the result is sorted.  A partner is never one of ``states`` (those are visited already),
+    and two states have two different partners, so no de-duplication is needed: the two
+    sorted runs are merged (timsort's "stable").
+    """
+    here = states[linked[states]]
+    k = np.searchsorted(here, half)                         # here[:k] in layer 1, here[k:] in layer 2
+    other = np.concatenate([here[k:] - half, here[:k] + half])      # sorted, as here is
+    other = other[unvisited[other]]
+    unvisited[other] = False
+    return np.sort(np.concatenate([states, other]), kind="stable")
 
 
 def unique_states(states: np.ndarray) -> np.ndarray:
     """The distinct states of ``states``, sorted (np.unique's result, without its overhead)."""
     if states.size <= 1:
         return states
-    states = np.sort(states)
+    # "stable" is timsort here, which merges the already sorted runs a fill produces (one per
+    # move: a level is sorted, a move adds a constant) instead of sorting from scratch: 3x faster
+    states = states.copy()
+    states.sort(kind="stable")
     first = np.empty(states.size, dtype=bool)
     first[0] = True
     np.not_equal(states[1:], states[:-1], out=first[1:])

@@ -72,8 +72,18 @@ SAMPLING_METHODS = ("rrt_connect", "prm")
 GRID_ROW = "plan(safe) 2 cm + shortcut"
 
 
-def ompl_rrt_connect(robot, scene, resolution, seconds=OMPL_SECONDS):
-    """OMPL's RRTConnect in the joint space; joints (N, 3) or None."""
+def exact_validity(robot, scene):
+    """q -> bool: the exact configuration clearance is >= 0 (scara_lib's own geometry)."""
+    return lambda q: bool(configuration_clearance(robot, scene, q[0], q[1], q[2]).clearance >= 0)
+
+
+def ompl_rrt_connect(robot, scene, resolution, seconds=OMPL_SECONDS, valid=None):
+    """OMPL's RRTConnect in the joint space; joints (N, 3) or None.
+
+    ``valid(q) -> bool`` is the state validity (default :func:`exact_validity`; the
+    target-5 benchmark passes an FCL checker); the start and goal configurations
+    must pass it."""
+    valid = exact_validity(robot, scene) if valid is None else valid
     space = ob.RealVectorStateSpace(3)
     bounds = ob.RealVectorBounds(3)
     for i, (lo, hi) in enumerate((robot.theta1_limits, robot.theta2_limits, robot.d_limits)):
@@ -81,8 +91,7 @@ def ompl_rrt_connect(robot, scene, resolution, seconds=OMPL_SECONDS):
         bounds.setHigh(i, hi)
     space.setBounds(bounds)
     si = ob.SpaceInformation(space)
-    si.setStateValidityChecker(
-        lambda s: bool(configuration_clearance(robot, scene, s[0], s[1], s[2]).clearance >= 0))
+    si.setStateValidityChecker(lambda s: valid((s[0], s[1], s[2])))
     si.setStateValidityCheckingResolution(resolution)
     si.setup()
 
@@ -97,7 +106,7 @@ def ompl_rrt_connect(robot, scene, resolution, seconds=OMPL_SECONDS):
     goals = ob.GoalStates(si)
     goal_q, ok, _ = goal_configurations(robot, scene.goal)
     for q, v in zip(goal_q, ok):
-        if v and configuration_clearance(robot, scene, *q).clearance >= 0:
+        if v and valid(q):
             goals.addState(state(q))
     pdef.setGoal(goals)
     planner = og.RRTConnect(si)

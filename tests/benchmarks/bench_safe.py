@@ -1,0 +1,138 @@
+"""Safe mode against the paper's mode, and the safe A* (a script, not a test): targets 1 and 4 of issue 23.
+
+    python tests/benchmarks/bench_safe.py [--repeat 7] [--no-fine] [--no-astar]
+
+Prints, each comparison measured in this one process (paper and safe runs
+alternate, so a burst of load on a shared machine hits both):
+
+1. ``plan(robot, scene)`` and ``plan(robot, scene, safe=True)`` on the Cobra 600
+   scene ``fig08_environment`` at 2 cm, 1 cm and 5 mm cells (frame offsets
+   recomputed, as ``bench_planner.py`` does), with the **default memory limit**
+   (a plan over it is refused, and the row says so): the median wall-clock time
+   with its range, the median CPU time, their ratio, and the tracemalloc peak
+   of one more run of each.  Targets: safe at most 2x paper at every size; safe
+   at 5 mm in < 300 MB and <= 2 s.
+2. ``plan_metric(robot, scene, safe=True)`` (A*, 26 neighbours, Euclidean costs)
+   on every bundled scene at 2 cm cells: median time and range.  Target: <= 1 s
+   on every scene.
+
+Each target is printed with its value and PASS / FAIL.
+"""
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import statistics
+import time
+import tracemalloc
+
+from scara_lib import load_robot, load_scene, plan, plan_metric
+from scara_lib.data import DATA_DIR
+
+
+def timed(fn, repeat):
+    """(wall-clock seconds of each run, CPU seconds of each run, the last result)."""
+    wall, cpu, out = [], [], None
+    for _ in range(repeat):
+        t, c = time.perf_counter(), time.process_time()
+        out = fn()
+        wall.append(time.perf_counter() - t)
+        cpu.append(time.process_time() - c)
+    return wall, cpu, out
+
+
+def peak_mb(fn) -> float:
+    tracemalloc.start()
+    try:
+        fn()
+        return tracemalloc.get_traced_memory()[1] / 1e6
+    finally:
+        tracemalloc.stop()
+
+
+def verdict(ok: bool) -> str:
+    return "PASS" if ok else "FAIL"
+
+
+def spread(v) -> str:
+    return f"{statistics.median(v):6.3f} s ({min(v):.3f}-{max(v):.3f})"
+
+
+def safe_vs_paper(repeat: int, fine: bool) -> list[bool]:
+    robot, scene = load_robot("cobra600"), load_scene("fig08_environment")
+    plan(robot, dataclasses.replace(scene, cell_size=0.04, c1=None, c2=None), safe=True)   # lambdify once
+    print("1. safe mode against the paper's (Cobra 600, fig08_environment, default memory limit)")
+    print(f"{'cells':>6} {'runs':>4} {'paper wall':>26} {'safe wall':>26} {'ratio':>6} {'CPU ratio':>9} "
+          f"{'paper MB':>9} {'safe MB':>8}  target")
+    results = []
+    for cs in (0.02, 0.01) + ((0.005,) if fine else ()):
+        sc = dataclasses.replace(scene, cell_size=cs, c1=None, c2=None)
+        n = repeat if cs >= 0.01 else max(1, min(repeat, 3))
+        try:
+            plan(robot, sc, safe=True)                                   # the first run, untimed
+        except ValueError as exc:                                        # over the memory limit
+            print(f"{cs * 100:5.1f}cm  safe mode refused: {exc}  FAIL")
+            results.append(False)
+            continue
+        pw, pc, sw, sc_ = [], [], [], []
+        for _ in range(n):                                               # alternate: the same load on both
+            w, c, _ = timed(lambda: plan(robot, sc), 1)
+            pw += w
+            pc += c
+            w, c, res = timed(lambda: plan(robot, sc, safe=True), 1)
+            sw += w
+            sc_ += c
+        ratio = statistics.median(sw) / statistics.median(pw)
+        cpu_ratio = statistics.median(sc_) / statistics.median(pc)
+        mp, ms = peak_mb(lambda: plan(robot, sc)), peak_mb(lambda: plan(robot, sc, safe=True))
+        ok = ratio <= 2.0
+        line = (f"{cs * 100:5.1f}cm {n:4d} {spread(pw):>26} {spread(sw):>26} {ratio:5.2f}x {cpu_ratio:8.2f}x "
+                f"{mp:9.1f} {ms:8.1f}  <= 2x {verdict(ok)}")
+        if cs == 0.005:
+            t5 = statistics.median(sw)
+            ok_mem, ok_time = ms < 300, t5 <= 2.0
+            line += f"; < 300 MB {verdict(ok_mem)}; <= 2 s {verdict(ok_time)}"
+            results += [ok_mem, ok_time]
+        results.append(ok)
+        print(line + ("" if res.reached else "  (goal not reached!)"))
+    return results
+
+
+def safe_astar(repeat: int) -> list[bool]:
+    print()
+    print("4. safe A* (plan_metric, 26 neighbours, Euclidean costs) on every bundled scene at 2 cm cells")
+    print(f"{'scene':>22} {'runs':>4} {'time':>26} {'expanded':>9}  target <= 1 s")
+    results = []
+    for path in sorted((DATA_DIR / "scenes").glob("*.json")):
+        scene = load_scene(path)
+        robot = load_robot(scene.robot)
+        sc = dataclasses.replace(scene, cell_size=0.02, c1=None, c2=None)
+        try:
+            plan_metric(robot, sc, safe=True)                            # the first run, untimed
+        except ValueError as exc:
+            print(f"{scene.name:>22}  refused: {exc}")
+            continue
+        wall, _, res = timed(lambda: plan_metric(robot, sc, safe=True), repeat)
+        ok = statistics.median(wall) <= 1.0
+        results.append(ok)
+        print(f"{scene.name:>22} {repeat:4d} {spread(wall):>26} {res.n_expanded:9d}  {verdict(ok)}"
+              + ("" if res.reached else f"  (not reached: {res.reason_code})"))
+    return results
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--repeat", type=int, default=7, help="timed runs per row (3 at most at 5 mm)")
+    ap.add_argument("--no-fine", action="store_true", help="skip the 5 mm row (about 1 GB and a few seconds)")
+    ap.add_argument("--no-astar", action="store_true", help="skip the safe A* rows")
+    args = ap.parse_args(argv)
+    results = safe_vs_paper(args.repeat, not args.no_fine)
+    if not args.no_astar:
+        results += safe_astar(max(1, min(args.repeat, 3)))
+    print()
+    print(f"{sum(results)} of {len(results)} targets met")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
