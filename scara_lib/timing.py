@@ -338,6 +338,9 @@ TimedPath.joints_at = _timed_joints_at
 # ================================================================ via-point blending
 #: relative slack of the blending constraints (rounding of the durations)
 _SLACK = 1e-12
+#: the smallest gain (relative to the motion's duration) the pattern search takes: a gain of rounding
+#: size would steer the search by the machine's arithmetic (two machines would end at two motions)
+_GAIN = 1e-9
 
 
 def _link_weights(robot) -> np.ndarray:
@@ -414,22 +417,24 @@ def _descend(T, D, moving, L, a, w, cap, exact, *, candidates=9, max_sweeps=60):
             best = np.argmin(obj, axis=1)
             here = candidates // 2                                  # F = 1: the current durations
             gain = obj[np.arange(len(ks)), here] - obj[np.arange(len(ks)), best]
-            move = np.isfinite(obj[np.arange(len(ks)), best]) & (gain > 0)
+            move = np.isfinite(obj[np.arange(len(ks)), best]) & (gain > _GAIN * total)
             if move.any():
                 T = T.copy()
                 T[ks[move]] = Tc[np.flatnonzero(move), best[move]]
                 T, Vp, dV, tau = _blend_state(D, moving, T, a)
         total = _total(T, tau)
         sweeps += 1
-        if before - total <= 1e-13 * max(total, 1e-300):
+        if before - total <= _GAIN * max(total, 1e-300):
             f = math.sqrt(f)
     return T
 
 
 def _fixed_point(T, D, moving, L, a, w, cap, exact, *, iterations=400, damping=0.5):
     """Iterate ``T_k <- max(L_k, τ_k + τ_{k+1})`` (damped): every segment as short as its own constraints
-    allow, given its neighbours (a fixed point meets every constraint; the iteration need not converge,
-    :func:`_feasible` repairs what it leaves)."""
+    allow, given its neighbours (a fixed point meets every constraint).  Returns ``(T, converged)``: the
+    iteration need not converge, and where it does not it oscillates, so that where it stops depends on
+    the rounding of the machine's arithmetic (a start made of it would make the motion differ from machine
+    to machine)."""
     for _ in range(iterations):
         _, _, dV, tau = _blend_state(D, moving, T, a)
         new = np.maximum(L, tau[:-1] + tau[1:])
@@ -440,8 +445,8 @@ def _fixed_point(T, D, moving, L, a, w, cap, exact, *, iterations=400, damping=0
         done = np.max(np.abs(Tn - T)) <= 1e-13 * np.max(T)
         T = Tn
         if done:
-            break
-    return T
+            return T, True
+    return T, False
 
 
 def _feasible(T, D, moving, L, a, w, cap, exact, *, best_scale=False):
@@ -467,9 +472,10 @@ def _feasible(T, D, moving, L, a, w, cap, exact, *, best_scale=False):
 def _blend_durations(D, v, a, w, cap):
     """The via-to-via durations (S,) of the blended motion (see :func:`blend_via_points`).
 
-    Four starts (the rest-to-rest durations of :func:`segment_time` relaxed by :func:`_fixed_point`, and,
-    each scaled by its best factor, the rest-to-rest durations, their cruise parts and the speed-limited
-    durations), each made feasible and shortened by :func:`_descend`; the shortest wins."""
+    Up to four starts (the rest-to-rest durations of :func:`segment_time` relaxed by :func:`_fixed_point`
+    where it converges, and, each scaled by its best factor, the rest-to-rest durations, their cruise
+    parts and the speed-limited durations), each made feasible; the shortest (the first of a tie) is
+    shortened by :func:`_descend`."""
     S = len(D)
     absD = np.abs(D)
     moving = np.any(absD > 0, axis=1)
@@ -481,11 +487,12 @@ def _blend_durations(D, v, a, w, cap):
     args = (D, moving, np.max(absD / v, axis=1), a, w, cap, exact)
     L = args[2]
     T_rr, rho = segment_time(D, v, a)
-    starts = [_feasible(_fixed_point(np.where(moving, T_rr, 0.0), *args), *args)]
+    fixed, converged = _fixed_point(np.where(moving, T_rr, 0.0), *args)
+    starts = [_feasible(fixed, *args)] if converged else []       # (not converged: rounding decides it)
     for s in (T_rr, (1 - rho) * T_rr, np.maximum(L, 1e-300)):
         starts.append(_feasible(np.where(moving, s, 0.0), *args, best_scale=True))
     totals = [_total(T, _blend_state(D, moving, T, a)[3]) for T in starts]
-    best = starts[int(np.argmin(totals))]
+    best = starts[int(np.flatnonzero(np.array(totals) <= min(totals) * (1 + _GAIN))[0])]   # ties: the first
     return _feasible(_descend(best, *args), *args), exact          # (_feasible: rounding)
 
 

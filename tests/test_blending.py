@@ -219,6 +219,23 @@ def test_the_blended_plan_is_certified_and_the_bound_holds(fig15):
     assert np.array_equal(check.times, ts)
 
 
+def test_the_blended_motion_does_not_depend_on_rounding(fig15):
+    """The same motion for waypoints moved by rounding-size amounts (1e-14, relative): what another
+    machine's arithmetic does to them.  The fig15 plan's 76 waypoints are a case where the damped
+    fixed-point iteration of the durations does not converge: its end moved the cycle time by 2 %
+    and the largest via-point miss from 25 to 33 mm, and notebook 07 printed another number on
+    another machine."""
+    robot, _, res = fig15
+    q = np.asarray(res.joints)
+    ref = blend_via_points(robot, q)
+    rng = np.random.default_rng(7)
+    for _ in range(6):
+        other = blend_via_points(robot, q * (1 + 1e-14 * rng.standard_normal(q.shape)))
+        assert other.duration == pytest.approx(ref.duration, rel=1e-9)
+        assert np.allclose(other.durations, ref.durations, rtol=1e-8, atol=1e-12)
+        assert np.allclose(other.deviation, ref.deviation, rtol=1e-7, atol=1e-10)
+
+
 def test_blending_the_shortcut_cuts_a_corner_into_the_blue_post(fig15):
     """A real finding: the shortcut path (5 waypoints) is safe when the arm stops at its corners, but
     blended it swings link 2 into the blue post.  verify_trajectory says so; dense sampling agrees; a
