@@ -135,7 +135,9 @@ class _BlockMoves:
     (the same arithmetic, motion by motion), but they are decided for a whole block
     of ``BLOCK``³ cells the first time the search expands a state in it: a search
     expands its states in patches, and one batch of a thousand motions costs about
-    what a batch of twenty does."""
+    what a batch of twenty does.  A move and its reverse are one straight segment,
+    decided once, in the block first decided (the same samples, taken from the
+    other end: equal up to rounding)."""
 
     BLOCK = 8
 
@@ -144,6 +146,7 @@ class _BlockMoves:
         self.blocks = {}
         self.checked = 0
         self.Pn, (_, self.Cp, self.Hp) = fg.Pn, fg.padded        # plain integers: fg.Pn is a numpy product
+        self.reverse = np.array([int(np.flatnonzero((self.moves == -v).all(axis=1))[0]) for v in self.moves])
 
     def __call__(self, s, move_ids):
         # the flat state's (k, f, c, h) in plain integers: fg.unflat costs 40 µs a call here
@@ -186,11 +189,32 @@ class _BlockMoves:
         verdict = ~(np.abs(q_b[:, 0] - q_a[r, 0]) > math.pi)                            # no move across the θ1 seam
         if dg.safe:
             cert = verdict & (j >= 6)
-            rc, tc = r[cert], n[r[cert], j[cert]]
-            verdict[cert] = certify_pairs(self.robot, dg.workspace.boxes, q_a[rc], q_b[cert],
+            tgt = n[r, j]
+            tb = tgt // b
+            inside = (tb == (bf, bc, bh)).all(axis=1)
+            # the reverse of a move into a block already decided: its verdict there
+            reused = np.zeros(len(r), dtype=bool)
+            out_idx = np.flatnonzero(cert & ~inside)
+            for key in {tuple(v) for v in tb[out_idx].tolist()}:
+                other = self.blocks.get((k,) + key)
+                if other is not None:
+                    sel = out_idx[(tb[out_idx] == key).all(axis=1)]
+                    verdict[sel] = other[tuple((tgt[sel] % b).T) + (self.reverse[j[sel]],)]
+                    reused[sel] = True
+            # inside the block: the move from the lower cell number; its reverse is copied below
+            lin = (at[r] * (b * b, b, 1)).sum(axis=1)
+            lin_t = ((tgt - lo) * (b * b, b, 1)).sum(axis=1)
+            copied = cert & inside & (lin_t < lin)
+            todo = cert & ~reused & ~copied
+            rc, tc = r[todo], tgt[todo]
+            verdict[todo] = certify_pairs(self.robot, dg.workspace.boxes, q_a[rc], q_b[todo],
                                           dg.clearance[(k,) + tuple(cells[rc].T)], dg.clearance[(k,) + tuple(tc.T)],
                                           margin=dg.margin, tolerance=dg.tolerance)
-            self.checked += int(cert.sum())
+            self.checked += int(todo.sum())
+            out[tuple(at[r].T) + (j,)] = verdict
+            cp = np.flatnonzero(copied)
+            out[tuple(at[r[cp]].T) + (j[cp],)] = out[tuple((tgt[cp] - lo).T) + (self.reverse[j[cp]],)]
+            return out
         out[tuple(at[r].T) + (j,)] = verdict
         return out
 
