@@ -489,3 +489,80 @@ def test_block_verdicts_are_those_of_one_certify_segments_per_state(name, cell):
         refused += want.count(False)
         compared += len(want)
     assert compared > 500 and refused > 10               # real verdicts both ways
+
+
+# ---------------------------------------------------------------- a cut-off goal, level by level
+def _random_graph(seed, shape=(7, 6, 5), p_free=0.55):
+    from scara_lib.search import StateGraph, flat
+    rng = np.random.default_rng(seed)
+    free = rng.random((2,) + shape) < p_free
+    free[0, 0, 0, 0] = True
+    goals = np.zeros_like(free)
+    g = tuple(rng.integers(0, s) for s in shape)
+    goals[(slice(None),) + g] = True
+    graph = StateGraph(free=free, moves=moves_of(3), start=(0, 0, 0, 0), goals=goals,
+                       linked=rng.random(shape) < 0.3)
+    return flat(graph)
+
+
+def _bfs_oracle(fg, allowed):
+    """The states a plain queue reaches from the start with ``allowed(s, j)`` (j = -1: the elbow change)."""
+    from collections import deque
+    seen, queue = {fg.start}, deque([fg.start])
+    while queue:
+        s = queue.popleft()
+        nexts = [(s + int(o), j) for j, o in enumerate(fg.steps)]
+        if fg.linked is not None and s != fg.start and fg.linked[s % fg.Pn]:
+            nexts.append((s - fg.Pn if s >= fg.Pn else s + fg.Pn, -1))
+        for n, j in nexts:
+            if fg.allowed[n] and n not in seen and (j < 0 or allowed(s, j)):
+                seen.add(n)
+                queue.append(n)
+    return seen
+
+
+@pytest.mark.parametrize("seed", range(12))
+def test_cut_off_and_component_against_a_plain_queue(seed):
+    """_cut_off (both sides at once, every move between free states) is the plain queue's "no goal
+    reached"; _component with a verdict per move (seeded, not symmetric) reaches the queue's states."""
+    from scara_lib.planners.metric import _component, _cut_off
+    fg = _random_graph(seed)
+    every = _bfs_oracle(fg, lambda s, j: True)
+    assert _cut_off(fg) == (not any(fg.goal[s] for s in every))
+    rng = np.random.default_rng(100 + seed)
+    verdict = rng.random((len(fg.steps), fg.allowed.size)) < 0.5
+    want = _bfs_oracle(fg, lambda s, j: bool(verdict[j, s]))
+    got = _component(fg, lambda src, j, n: verdict[j, src])
+    if any(fg.goal[s] for s in want):
+        assert got is None
+    else:
+        assert set(np.flatnonzero(got).tolist()) == want
+    assert (_component(fg) is None) == (not _cut_off(fg))
+
+
+def test_both_outcomes_occur_among_the_random_graphs():
+    """The test above sees cut-off goals and reached ones (it can fail both ways)."""
+    from scara_lib.planners.metric import _cut_off
+    outcomes = {_cut_off(_random_graph(seed)) for seed in range(12)}
+    assert outcomes == {True, False}
+
+
+@pytest.mark.parametrize("safe, connectivity", [(True, 3), (False, 3), (True, 1)])
+def test_a_cut_off_goal_expands_what_the_exhaustive_search_expands(safe, connectivity):
+    """unreachable_goal: the search is skipped for the level-by-level component (issue 23); the result
+    is the heap search's own, run to exhaustion over the same graph and verdicts."""
+    from scara_lib.planners.metric import _BlockMoves
+    from scara_lib.search import flat, heap_search
+    scene = dataclasses.replace(load_scene("unreachable_goal"), cell_size=0.04, c1=None, c2=None)
+    robot = load_robot(scene.robot)
+    res = plan_metric(robot, scene, safe=safe, connectivity=connectivity)
+    dg = dual_grid(robot, scene, safe=safe)
+    moves = moves_of(connectivity)
+    fg = flat(dg.graph(moves))
+    lazy = _BlockMoves(robot, dg, moves, fg) if len(moves) > 6 else None
+    out = heap_search(fg, costs=np.ones(len(moves)), allowed=lazy)
+    assert out.goal_state is None and not res.reached
+    assert res.reason_code is (dg.problem[0] if dg.problem is not None else Unreached.CUT_OFF)
+    assert res.n_expanded == out.n_expanded and res.n_reached == out.n_reached
+    np.testing.assert_array_equal(res.expanded, fg.inner(out.closed))
+    assert res.n_expanded > 1000

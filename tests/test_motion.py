@@ -212,6 +212,32 @@ def test_certify_motions_equals_the_brute_force_over_every_sample(seed, T):
     assert 0 < got.sum() < got.size
 
 
+@pytest.mark.parametrize("seed", [10, 11, 12])
+def test_certify_motions_with_both_ends_equals_the_brute_force(seed):
+    """``ends=`` (each end's own clearance, not only the lower) bounds each gap from its two ends:
+    the same verdicts as every sample, with no more samples evaluated than from ``low`` alone."""
+    E = 300
+    n, delta, clearance = _synthetic(seed, E)
+    threshold = 0.01
+    first = clearance(np.arange(E), np.zeros((E, 1)))[:, 0]
+    last = clearance(np.arange(E), np.ones((E, 1)))[:, 0]
+    counts = []
+    for ends in (None, (first, last)):
+        asked = []
+
+        def evaluate(e, s):
+            asked.append(s.size)
+            return clearance(e, s)
+
+        got = certify_motions(evaluate, n, delta, np.minimum(first, last), threshold, ends=ends)
+        want = np.array([clearance(np.full(k + 1, e), (np.arange(k + 1) / k)[:, None] if k else np.zeros((1, 1)))[:, 0]
+                         .min(axis=0) >= threshold for e, k in enumerate(n)])
+        np.testing.assert_array_equal(got, want)
+        counts.append(sum(asked))
+    assert counts[1] < counts[0]
+    assert 0 < want.sum() < want.size
+
+
 @pytest.mark.parametrize("seed, T", [(4, ()), (5, (3,)), (6, (2, 2))], ids=["flat", "T3", "T2x2"])
 def test_certify_motions_reduced_equals_the_full_evaluation(seed, T):
     """reduced=True (the evaluator returns the minimum over the samples) gives the same verdicts

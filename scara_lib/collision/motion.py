@@ -391,7 +391,7 @@ def verify_motion(robot: Scara, boxes, joints, *, tolerance: float = 5e-4) -> Mo
 # ---------------------------------------------------------------- certifying straight motions
 def certify_motions(evaluate, n: np.ndarray, delta: np.ndarray, low: np.ndarray, threshold: float, *,
                     need: np.ndarray | None = None, width: int = 1, reduced: bool = False,
-                    per_motion: int = 0) -> np.ndarray:
+                    per_motion: int = 0, ends=None) -> np.ndarray:
     """Which straight joint motions keep every one of :func:`verify_motion`'s samples ``>= threshold``.
 
     The one certifier of the library: the safe masks of the dual grid and of the
@@ -406,6 +406,11 @@ def certify_motions(evaluate, n: np.ndarray, delta: np.ndarray, low: np.ndarray,
     - **accepted** as soon as ``min - delta · (largest gap) / (2 n) >= threshold``
       (every point moves at most ``delta`` over the motion, so no sample between
       two evaluated ones is lower than that), or when all have been seen.
+
+    With one value per motion and sample (no trailing axes, not ``reduced``) the
+    gaps are bounded one by one instead, from the values at their own two ends,
+    and only the gaps not yet settled are halved (:func:`_certify_by_gaps`): the
+    same verdicts from fewer samples.
 
     Parameters
     ----------
@@ -434,6 +439,10 @@ def certify_motions(evaluate, n: np.ndarray, delta: np.ndarray, low: np.ndarray,
     per_motion : int
         Values ``evaluate`` holds per motion whatever the number of samples
         (with ``reduced``), to size the chunks.
+    ends : (ndarray (E,), ndarray (E,)), optional
+        The clearances at the two ends (samples ``j = 0`` and ``n``; ``low`` is their
+        minimum): with one value per motion and sample, each gap is bounded from its
+        own two ends (below).
 
     Returns
     -------
@@ -448,6 +457,10 @@ def certify_motions(evaluate, n: np.ndarray, delta: np.ndarray, low: np.ndarray,
     # the whole motion as one gap first: no sample is below min(ends) - delta / 2
     ok = need & (low - delta.reshape((-1,) + (1,) * len(trailing)) / 2 >= threshold)
     need &= ~ok
+    if not reduced and not trailing:
+        first, last = (low, low) if ends is None else (np.asarray(ends[0], float), np.asarray(ends[1], float))
+        ok[need] = _certify_by_gaps(evaluate, np.flatnonzero(need), n, delta, first, last, threshold)
+        return ok
     todo = np.flatnonzero(need.reshape(len(n), -1).any(axis=1))
     m = 4
     while todo.size:
@@ -475,6 +488,39 @@ def certify_motions(evaluate, n: np.ndarray, delta: np.ndarray, low: np.ndarray,
         todo = todo[need[todo].reshape(todo.size, -1).any(axis=1)]
         m *= 4
     return ok
+
+
+def _certify_by_gaps(evaluate, idx, n, delta, first, last, threshold) -> np.ndarray:
+    """:func:`certify_motions` of motions ``idx`` (one value per motion and sample), by bisection.
+
+    Each motion starts as one gap between its two ends (values ``first``, ``last``).
+    A gap ``[j_l, j_r]`` with values ``c_l, c_r`` is **settled** when it holds no
+    inner sample, or when ``(c_l + c_r - delta (j_r - j_l) / n) / 2 >= threshold``:
+    each point moves at most ``delta (j_r - j_l) / n`` over it, so no sample between
+    its ends is lower (a bound at least as high as the coarse-to-fine one's, which
+    takes the lower end for both).  An unsettled gap is cut at its middle sample;
+    only the unsettled halves are cut again, so a motion that passes near an
+    obstacle over a short stretch is sampled finely there only.  A motion is
+    refused at its first sample below ``threshold`` and accepted when every gap is
+    settled: ``verify_motion``'s verdict either way.  Returns (len(idx),) bool."""
+    refused = np.zeros(len(n), dtype=bool)
+    ge = idx.astype(np.int64)                                   # the gaps: motion, ends, values
+    gl, gr = np.zeros(len(ge), dtype=np.int64), n[ge].astype(np.int64)
+    cl, cr = first[ge], last[ge]
+    while ge.size:
+        open_ = (gr - gl >= 2) & ((cl + cr - delta[ge] * (gr - gl) / n[ge]) / 2 < threshold) & ~refused[ge]
+        ge, gl, gr, cl, cr = ge[open_], gl[open_], gr[open_], cl[open_], cr[open_]
+        if not ge.size:
+            break
+        mid = (gl + gr) // 2
+        cm = np.empty(len(ge))
+        for b in range(0, ge.size, CHUNK):
+            sl = slice(b, b + CHUNK)
+            cm[sl] = evaluate(ge[sl], (mid[sl] / n[ge[sl]])[:, None])[:, 0]
+        refused[ge[cm < threshold]] = True
+        ge, gl, gr = np.r_[ge, ge], np.r_[gl, mid], np.r_[mid, gr]
+        cl, cr = np.r_[cl, cm], np.r_[cm, cr]
+    return ~refused[idx]
 
 
 def certify_segments(robot: Scara, boxes, q_from, q_to, *, margin: float = 0.0, tolerance: float = 5e-4,
@@ -546,9 +592,9 @@ def _certify(robot, B, q_a, q_b, clearance_from, clearance_to, margin, tolerance
         cfg = a + s[..., None] * (q_b[e] - (q_a if one else q_a[e]))[:, None, :]
         return configuration_clearance(robot, B, cfg[..., 0], cfg[..., 1], cfg[..., 2]).clearance
 
-    low = np.minimum(clearance_from, clearance_to)
+    c_a, c_b = np.broadcast_arrays(np.asarray(clearance_from, float), np.asarray(clearance_to, float))
     return certify_motions(evaluate, samples_needed(robot, np.broadcast_to(q_a, q_b.shape), q_b, tolerance), delta,
-                           low, margin + tolerance / 2)
+                           np.minimum(c_a, c_b), margin + tolerance / 2, ends=(c_a, c_b))
 
 
 def certify_pairs(robot: Scara, boxes, q_from, q_to, clearance_from, clearance_to, *, margin: float = 0.0,

@@ -32,7 +32,13 @@ checked, as the paper does not check the face moves either).  With
 (:func:`scara_lib.plan` with ``safe=True`` has the same graph) and a diagonal
 move is certified, as :func:`~scara_lib.verify_motion` would, when the search first
 expands a state near it (:func:`~scara_lib.collision.certify_pairs`: every move out
-of a block of 8 x 8 x 8 cells in one batch).
+of a block of 8 x 8 x 8 cells in one batch; a move and its reverse once).
+
+A goal that is cut off makes the search expand every state it can reach.  When
+no goal state can be reached even with every move between two free states
+allowed (a breadth-first test from both ends, a few milliseconds), those states
+are found level by level on whole arrays instead, each by one allowed move: the
+same states, the same counts, without the priority queue.
 
 Examples
 --------
@@ -50,6 +56,7 @@ from __future__ import annotations
 
 import math
 import time
+from array import array
 from dataclasses import dataclass
 
 import numpy as np
@@ -60,6 +67,7 @@ from ..data import Scene
 from ..grid import Workspace, WorkspaceGrid, moves_of
 from ..kinematics import Scara
 from ..search import flat, heap_search, path_of
+from ..search.heap import HeapResult
 from .dual_grid import DualGrid, dual_grid
 from .result import PathResult, Unreached, as_waypoints, empty_path, finish, unreached_reason
 
@@ -184,39 +192,146 @@ class _BlockMoves:
         r, j = np.nonzero(ask)
         if not r.size:
             return out
-        q_a = dg.joints_of(np.column_stack([np.full(len(cells), k), cells]))
-        q_b = dg.joints_of(np.column_stack([np.full(len(r), k), n[r, j]]))
-        verdict = ~(np.abs(q_b[:, 0] - q_a[r, 0]) > math.pi)                            # no move across the θ1 seam
-        if dg.safe:
-            cert = verdict & (j >= 6)
-            tgt = n[r, j]
-            tb = tgt // b
-            inside = (tb == (bf, bc, bh)).all(axis=1)
-            # the reverse of a move into a block already decided: its verdict there
-            reused = np.zeros(len(r), dtype=bool)
-            out_idx = np.flatnonzero(cert & ~inside)
-            for key in {tuple(v) for v in tb[out_idx].tolist()}:
-                other = self.blocks.get((k,) + key)
-                if other is not None:
-                    sel = out_idx[(tb[out_idx] == key).all(axis=1)]
-                    verdict[sel] = other[tuple((tgt[sel] % b).T) + (self.reverse[j[sel]],)]
-                    reused[sel] = True
-            # inside the block: the move from the lower cell number; its reverse is copied below
-            lin = (at[r] * (b * b, b, 1)).sum(axis=1)
-            lin_t = ((tgt - lo) * (b * b, b, 1)).sum(axis=1)
-            copied = cert & inside & (lin_t < lin)
-            todo = cert & ~reused & ~copied
-            rc, tc = r[todo], tgt[todo]
-            verdict[todo] = certify_pairs(self.robot, dg.workspace.boxes, q_a[rc], q_b[todo],
-                                          dg.clearance[(k,) + tuple(cells[rc].T)], dg.clearance[(k,) + tuple(tc.T)],
-                                          margin=dg.margin, tolerance=dg.tolerance)
-            self.checked += int(todo.sum())
-            out[tuple(at[r].T) + (j,)] = verdict
-            cp = np.flatnonzero(copied)
-            out[tuple(at[r[cp]].T) + (j[cp],)] = out[tuple((tgt[cp] - lo).T) + (self.reverse[j[cp]],)]
-            return out
+        tgt = n[r, j]
+        tb = tgt // b
+        inside = (tb == (bf, bc, bh)).all(axis=1)
+        verdict = np.zeros(len(r), dtype=bool)
+        # the reverse of a move into a block already decided: its verdict there
+        reused = np.zeros(len(r), dtype=bool)
+        out_idx = np.flatnonzero(~inside)
+        code = (tb[out_idx] - (bf, bc, bh) + 1) @ np.array([9, 3, 1])       # which of the 26 neighbour blocks
+        for c in np.unique(code):
+            other = self.blocks.get((k, bf + c // 9 - 1, bc + c // 3 % 3 - 1, bh + c % 3 - 1))
+            if other is not None:
+                sel = out_idx[code == c]
+                verdict[sel] = other[tuple((tgt[sel] % b).T) + (self.reverse[j[sel]],)]
+                reused[sel] = True
+        # inside the block: the move from the lower cell number; its reverse is copied below
+        lin = (at[r] * (b * b, b, 1)).sum(axis=1)
+        lin_t = ((tgt - lo) * (b * b, b, 1)).sum(axis=1)
+        copied = inside & (lin_t < lin)
+        todo = ~reused & ~copied
+        kk = np.full((int(todo.sum()), 1), k)
+        verdict[todo], checked = _move_verdicts(self.robot, dg, np.hstack([kk, cells[r[todo]]]),
+                                                np.hstack([kk, tgt[todo]]), j[todo])
+        self.checked += checked
         out[tuple(at[r].T) + (j,)] = verdict
+        cp = np.flatnonzero(copied)
+        out[tuple(at[r[cp]].T) + (j[cp],)] = out[tuple((tgt[cp] - lo).T) + (self.reverse[j[cp]],)]
         return out
+
+
+def _move_verdicts(robot, dg: DualGrid, a, b, j):
+    """The verdicts (P,) of moves ``j`` (P,) from states ``a`` to ``b`` ((P, 4) rows ``(k, f, c, h)``),
+    none of them a face move the masks decide: never across the θ1 seam; in safe mode the other moves
+    (``j >= 6``) certified.  Returns ``(verdicts, number certified)``."""
+    q_a, q_b = dg.joints_of(a), dg.joints_of(b)
+    verdict = ~(np.abs(q_b[:, 0] - q_a[:, 0]) > math.pi)
+    if not dg.safe:
+        return verdict, 0
+    cert = verdict & (j >= 6)
+    verdict[cert] = certify_pairs(robot, dg.workspace.boxes, q_a[cert], q_b[cert], dg.clearance[tuple(a[cert].T)],
+                                  dg.clearance[tuple(b[cert].T)], margin=dg.margin, tolerance=dg.tolerance)
+    return verdict, int(cert.sum())
+
+
+def _component(fg, decide=None):
+    """The states reachable from the start, level by level (a breadth-first search on whole arrays).
+
+    ``decide(src, j, n)``: which moves ``j`` from flat states ``src`` into the free,
+    unvisited states ``n`` may be taken (None: every one, a graph that holds the
+    search's).  Returns the (K·Pn,) bool mask, or None as soon as a goal state is reached.
+    A state is reached by one allowed move: ``decide`` is asked for each new state's
+    moves in turn, the next only where the one before was refused."""
+    free, steps, half, s0 = fg.allowed, fg.steps, fg.Pn, fg.start
+    M = len(steps)
+    visited = np.zeros(free.size, dtype=bool)
+    visited[s0] = True
+    frontier = np.array([s0], dtype=np.int64)
+    got = np.zeros(free.size, dtype=bool)                 # reached at this level
+    while frontier.size:
+        src = np.repeat(frontier, M)
+        j = np.tile(np.arange(M), frontier.size)
+        n = src + steps[j]
+        keep = free[n] & ~visited[n]
+        if fg.open_moves is not None:
+            keep &= fg.open_moves[j, src]
+        src, j, n = src[keep], j[keep], n[keep]
+        new = []
+        if fg.linked is not None:                         # elbow changes: never out of the start itself
+            sw = frontier[(frontier != s0) & fg.linked[frontier % half]]
+            other = np.where(sw >= half, sw - half, sw + half)
+            new.append(other[free[other] & ~visited[other]])
+        if decide is None:
+            new.append(n)
+        else:
+            order = np.argsort(n, kind="stable")
+            src, j, n = src[order], j[order], n[order]
+            first = np.r_[True, n[1:] != n[:-1]] if n.size else np.zeros(0, bool)
+            rank = np.arange(n.size) - np.maximum.accumulate(np.where(first, np.arange(n.size), 0))
+            for c in new:
+                got[c] = True
+            for r in range(int(rank.max()) + 1 if n.size else 0):
+                sel = np.flatnonzero((rank == r) & ~got[n])
+                if sel.size:
+                    ok = decide(src[sel], j[sel], n[sel])
+                    got[n[sel[ok]]] = True
+                    new.append(n[sel[ok]])
+        new = np.unique(np.concatenate(new)) if new else np.zeros(0, np.int64)
+        got[new] = False
+        if fg.goal[new].any():
+            return None
+        visited[new] = True
+        frontier = new
+    return visited
+
+
+def _cut_off(fg) -> bool:
+    """True when no goal state can be reached even if every move between two free states were allowed
+    (a graph that holds the search's, and is symmetric): breadth-first from the start and from the
+    goals at once, one level of the smaller frontier at a time, until a side runs out (cut off) or
+    the two meet."""
+    free, steps, half = fg.allowed, fg.steps, fg.Pn
+    goals = np.flatnonzero(fg.goal)
+    if not goals.size:
+        return True
+    seen = [np.zeros(free.size, dtype=bool), np.zeros(free.size, dtype=bool)]
+    seen[0][fg.start] = True
+    seen[1][goals] = True
+    if seen[1][fg.start]:
+        return False
+    front = [np.array([fg.start], dtype=np.int64), goals.astype(np.int64)]
+    while front[0].size and front[1].size:
+        side = 0 if front[0].size <= front[1].size else 1
+        f = front[side]
+        n = (f[:, None] + steps[None, :]).reshape(-1)
+        if fg.linked is not None:                         # elbow changes, never out of the start itself
+            sw = f[fg.linked[f % half]]
+            sw = np.where(sw >= half, sw - half, sw + half)
+            n = np.concatenate([n, sw[sw != fg.start] if side else sw[f[fg.linked[f % half]] != fg.start]])
+        n = np.unique(n[free[n] & ~seen[side][n]])
+        if seen[1 - side][n].any():
+            return False
+        seen[side][n] = True
+        front[side] = n
+    return True
+
+
+def _decider(robot, dg: DualGrid, fg):
+    """``decide`` of :func:`_component` with :class:`_BlockMoves`'s verdicts (the face moves of the
+    masks, then :func:`_move_verdicts`); ``decide.checked`` counts the certified moves."""
+
+    def decide(src, j, n):
+        a, b = fg.unflat(src), fg.unflat(n)
+        out = np.zeros(len(j), dtype=bool)
+        masks = (j < 6) if dg.edges is not None else np.zeros(len(j), dtype=bool)
+        out[masks] = dg.edges[(a[masks, 0], j[masks]) + tuple(a[masks, 1:].T)]
+        out[~masks], checked = _move_verdicts(robot, dg, a[~masks], b[~masks], j[~masks])
+        decide.checked += checked
+        return out
+
+    decide.checked = 0
+    return decide
 
 
 def diagonals_cross_seam(dg: DualGrid, moves) -> bool:
@@ -272,7 +387,8 @@ def plan_metric(robot: Scara, scene: Scene, *, method: str = "astar", connectivi
     Notes
     -----
     A pure-Python heap search: about a second per 10⁵ expanded states; fine for the
-    teaching grids (2 cm cells), slow at 5 mm.
+    teaching grids (2 cm cells), slow at 5 mm.  A goal cut off even from the free
+    states is answered without it (module docstring).
     """
     if not isinstance(method, str) or method not in ("astar", "dijkstra"):
         raise _checks.InputError(f"method must be 'astar' or 'dijkstra', got {_checks.show(method)}")
@@ -315,7 +431,19 @@ def plan_metric(robot: Scara, scene: Scene, *, method: str = "astar", connectivi
     # cross the seam where no face move does: the two columns of a corner straddle it)
     lazy = _BlockMoves(robot, dg, moves, fg) if len(moves) > 6 and (
         dg.safe or dg.edges is not None or diagonals_cross_seam(dg, moves)) else None
-    out = heap_search(fg, costs=w, switch_cost=float(switch_cost), heuristic=h, allowed=lazy)
+    # a goal cut off even where every move into a free state were allowed is cut off: the search would
+    # expand every state it can reach, one by one; the same states, level by level on whole arrays
+    out = None
+    if _cut_off(fg):
+        decide = _decider(robot, dg, fg) if lazy is not None else None
+        closed = _component(fg, decide)
+        if closed is not None:
+            count = int(closed.sum())
+            out = HeapResult(goal_state=None, cost=math.nan, n_expanded=count, n_reached=count, closed=closed,
+                             parent=array("q"))
+            lazy = decide
+    if out is None:
+        out = heap_search(fg, costs=w, switch_cost=float(switch_cost), heuristic=h, allowed=lazy)
     t3 = time.perf_counter()
     expanded = np.array(fg.inner(out.closed))
     n_expanded = out.n_expanded - (1 if out.goal_state is not None else 0)
