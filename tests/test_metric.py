@@ -547,22 +547,28 @@ def test_both_outcomes_occur_among_the_random_graphs():
     assert outcomes == {True, False}
 
 
-@pytest.mark.parametrize("safe, connectivity", [(True, 3), (False, 3), (True, 1)])
-def test_a_cut_off_goal_expands_what_the_exhaustive_search_expands(safe, connectivity):
-    """unreachable_goal: the search is skipped for the level-by-level component (issue 23); the result
-    is the heap search's own, run to exhaustion over the same graph and verdicts."""
-    from scara_lib.planners.metric import _BlockMoves
+@pytest.mark.parametrize("name, cell, safe, connectivity",
+                         [("unreachable_goal", 0.04, True, 3), ("unreachable_goal", 0.04, False, 3),
+                          ("unreachable_goal", 0.04, True, 1), ("fig15_elbow_change", 0.08, False, 3)],
+                         ids=["safe-26", "paper-26", "safe-6", "paper-seam-26"])
+def test_a_cut_off_goal_expands_what_the_exhaustive_search_expands(name, cell, safe, connectivity):
+    """A cut-off goal: the search is skipped for the level-by-level component (issue 23); the result
+    is the heap search's own, run to exhaustion over the same graph and verdicts (fig15 at 8 cm in
+    paper mode: diagonals across the θ1 seam refused, no masks)."""
+    from scara_lib.planners.metric import _BlockMoves, diagonals_cross_seam
     from scara_lib.search import flat, heap_search
-    scene = dataclasses.replace(load_scene("unreachable_goal"), cell_size=0.04, c1=None, c2=None)
+    scene = dataclasses.replace(load_scene(name), cell_size=cell, c1=None, c2=None)
     robot = load_robot(scene.robot)
     res = plan_metric(robot, scene, safe=safe, connectivity=connectivity)
     dg = dual_grid(robot, scene, safe=safe)
     moves = moves_of(connectivity)
     fg = flat(dg.graph(moves))
     lazy = _BlockMoves(robot, dg, moves, fg) if len(moves) > 6 else None
+    if name == "fig15_elbow_change":
+        assert dg.edges is None and diagonals_cross_seam(dg, moves)
     out = heap_search(fg, costs=np.ones(len(moves)), allowed=lazy)
     assert out.goal_state is None and not res.reached
     assert res.reason_code is (dg.problem[0] if dg.problem is not None else Unreached.CUT_OFF)
     assert res.n_expanded == out.n_expanded and res.n_reached == out.n_reached
     np.testing.assert_array_equal(res.expanded, fg.inner(out.closed))
-    assert res.n_expanded > 1000
+    assert res.n_expanded > 500

@@ -325,7 +325,8 @@ def _decider(robot, dg: DualGrid, fg):
         a, b = fg.unflat(src), fg.unflat(n)
         out = np.zeros(len(j), dtype=bool)
         masks = (j < 6) if dg.edges is not None else np.zeros(len(j), dtype=bool)
-        out[masks] = dg.edges[(a[masks, 0], j[masks]) + tuple(a[masks, 1:].T)]
+        if dg.edges is not None:
+            out[masks] = dg.edges[(a[masks, 0], j[masks]) + tuple(a[masks, 1:].T)]
         out[~masks], checked = _move_verdicts(robot, dg, a[~masks], b[~masks], j[~masks])
         decide.checked += checked
         return out
