@@ -341,6 +341,10 @@ _SLACK = 1e-12
 #: the smallest gain (relative to the motion's duration) the pattern search takes: a gain of rounding
 #: size would steer the search by the machine's arithmetic (two machines would end at two motions)
 _GAIN = 1e-9
+#: (damping, iterations) of the fixed-point start, tried in turn until one converges: 0.5 converges in
+#: 50 to 650 iterations where it converges at all; where it oscillates (on most grid paths of the
+#: bundled scenes), 0.02 converges in 1,300 to 5,000
+_FIXED_POINT_TRIES = ((0.5, 400), (0.02, 5000))
 
 
 def _link_weights(robot) -> np.ndarray:
@@ -431,10 +435,12 @@ def _descend(T, D, moving, L, a, w, cap, exact, *, candidates=9, max_sweeps=60):
 
 def _fixed_point(T, D, moving, L, a, w, cap, exact, *, iterations=400, damping=0.5):
     """Iterate ``T_k <- max(L_k, τ_k + τ_{k+1})`` (damped): every segment as short as its own constraints
-    allow, given its neighbours (a fixed point meets every constraint).  Returns ``(T, converged)``: the
-    iteration need not converge, and where it does not it oscillates, so that where it stops depends on
-    the rounding of the machine's arithmetic (a start made of it would make the motion differ from machine
-    to machine)."""
+    allow, given its neighbours (a fixed point meets every constraint).  Returns ``(T, converged)``.
+
+    The iteration need not converge: where it does not, it oscillates, and where it stops depends on the
+    rounding of the machine's arithmetic (a start made of it would make the motion differ from machine
+    to machine, and under changes of the waypoints of 1e-14); a smaller ``damping`` converges where a
+    larger one oscillates, in more iterations."""
     for _ in range(iterations):
         _, _, dV, tau = _blend_state(D, moving, T, a)
         new = np.maximum(L, tau[:-1] + tau[1:])
@@ -473,9 +479,9 @@ def _blend_durations(D, v, a, w, cap):
     """The via-to-via durations (S,) of the blended motion (see :func:`blend_via_points`).
 
     Up to four starts (the rest-to-rest durations of :func:`segment_time` relaxed by :func:`_fixed_point`
-    where it converges, and, each scaled by its best factor, the rest-to-rest durations, their cruise
-    parts and the speed-limited durations), each made feasible; the shortest (the first of a tie) is
-    shortened by :func:`_descend`."""
+    with the first damping of :data:`_FIXED_POINT_TRIES` that converges, and, each scaled by its best
+    factor, the rest-to-rest durations, their cruise parts and the speed-limited durations), each made
+    feasible; the shortest (the first of a tie) is shortened by :func:`_descend`."""
     S = len(D)
     absD = np.abs(D)
     moving = np.any(absD > 0, axis=1)
@@ -487,8 +493,12 @@ def _blend_durations(D, v, a, w, cap):
     args = (D, moving, np.max(absD / v, axis=1), a, w, cap, exact)
     L = args[2]
     T_rr, rho = segment_time(D, v, a)
-    fixed, converged = _fixed_point(np.where(moving, T_rr, 0.0), *args)
-    starts = [_feasible(fixed, *args)] if converged else []       # (not converged: rounding decides it)
+    starts = []
+    for damping, iterations in _FIXED_POINT_TRIES:             # the first that converges (none: no such start)
+        fixed, converged = _fixed_point(np.where(moving, T_rr, 0.0), *args, damping=damping, iterations=iterations)
+        if converged:
+            starts.append(_feasible(fixed, *args))
+            break
     for s in (T_rr, (1 - rho) * T_rr, np.maximum(L, 1e-300)):
         starts.append(_feasible(np.where(moving, s, 0.0), *args, best_scale=True))
     totals = [_total(T, _blend_state(D, moving, T, a)[3]) for T in starts]

@@ -219,17 +219,19 @@ def test_the_blended_plan_is_certified_and_the_bound_holds(fig15):
     assert np.array_equal(check.times, ts)
 
 
-def test_the_blended_motion_does_not_depend_on_rounding(fig15):
+@pytest.mark.parametrize("name", ["fig15_elbow_change", "cobra600_elbow_ring", "paper_fig08"])
+def test_the_blended_motion_does_not_depend_on_rounding(name):
     """The same motion for waypoints moved by rounding-size amounts (1e-14, relative): what another
-    machine's arithmetic does to them.  The fig15 plan's 76 waypoints are a case where the damped
-    fixed-point iteration of the durations does not converge: its end moved the cycle time by 2 %
-    and the largest via-point miss from 25 to 33 mm, and notebook 07 printed another number on
-    another machine."""
-    robot, _, res = fig15
-    q = np.asarray(res.joints)
+    machine's arithmetic does to them.  On these safe plans the damped fixed-point iteration of the
+    durations oscillates at its first damping: its end moved fig15's cycle time by 2 % and the largest
+    via-point miss from 25 to 33 mm (notebook 07 printed another number on another machine), and
+    cobra600_elbow_ring's cycle by 0.7 %."""
+    scene = sl.load_scene(name)
+    robot = sl.load_robot(scene.robot)
+    q = np.asarray(sl.plan(robot, scene, safe=True).joints)
     ref = blend_via_points(robot, q)
     rng = np.random.default_rng(7)
-    for _ in range(6):
+    for _ in range(4):
         other = blend_via_points(robot, q * (1 + 1e-14 * rng.standard_normal(q.shape)))
         assert other.duration == pytest.approx(ref.duration, rel=1e-9)
         assert np.allclose(other.durations, ref.durations, rtol=1e-8, atol=1e-12)

@@ -459,7 +459,8 @@ def certify_motions(evaluate, n: np.ndarray, delta: np.ndarray, low: np.ndarray,
     need &= ~ok
     if not reduced and not trailing:
         first, last = (low, low) if ends is None else (np.asarray(ends[0], float), np.asarray(ends[1], float))
-        ok[need] = _certify_by_gaps(evaluate, np.flatnonzero(need), n, delta, first, last, threshold)
+        ok[need] = _certify_by_gaps(evaluate, np.flatnonzero(need), n, delta, first, last, threshold,
+                                    rows=max(1, CHUNK // max(1, width)))
         return ok
     todo = np.flatnonzero(need.reshape(len(n), -1).any(axis=1))
     m = 4
@@ -490,7 +491,11 @@ def certify_motions(evaluate, n: np.ndarray, delta: np.ndarray, low: np.ndarray,
     return ok
 
 
-def _certify_by_gaps(evaluate, idx, n, delta, first, last, threshold) -> np.ndarray:
+#: the slack of the gap bound, in units of the sizes it adds (a few ulps of float64)
+_ULPS = 8 * np.finfo(float).eps
+
+
+def _certify_by_gaps(evaluate, idx, n, delta, first, last, threshold, rows=CHUNK) -> np.ndarray:
     """:func:`certify_motions` of motions ``idx`` (one value per motion and sample), by bisection.
 
     Each motion starts as one gap between its two ends (values ``first``, ``last``).
@@ -502,20 +507,27 @@ def _certify_by_gaps(evaluate, idx, n, delta, first, last, threshold) -> np.ndar
     only the unsettled halves are cut again, so a motion that passes near an
     obstacle over a short stretch is sampled finely there only.  A motion is
     refused at its first sample below ``threshold`` and accepted when every gap is
-    settled: ``verify_motion``'s verdict either way.  Returns (len(idx),) bool."""
+    settled: ``verify_motion``'s verdict either way (the bound is taken a few ulps
+    short, so that its own rounding never settles a gap whose lowest sample is a
+    rounding below ``threshold``).  ``rows``: motions per call of ``evaluate``.
+    Returns (len(idx),) bool."""
     refused = np.zeros(len(n), dtype=bool)
     ge = idx.astype(np.int64)                                   # the gaps: motion, ends, values
     gl, gr = np.zeros(len(ge), dtype=np.int64), n[ge].astype(np.int64)
     cl, cr = first[ge], last[ge]
     while ge.size:
-        open_ = (gr - gl >= 2) & ((cl + cr - delta[ge] * (gr - gl) / n[ge]) / 2 < threshold) & ~refused[ge]
+        step = delta[ge] * (gr - gl) / n[ge]
+        bound = (cl + cr - step) / 2 - _ULPS * (np.abs(cl) + np.abs(cr) + step)
+        with np.errstate(invalid="ignore"):              # inf - inf: no obstacle at either end (settled)
+            open_ = (gr - gl >= 2) & ~(bound >= threshold) & ~refused[ge]
+        open_ &= ~(np.isinf(cl) & np.isinf(cr) & (cl > 0) & (cr > 0))
         ge, gl, gr, cl, cr = ge[open_], gl[open_], gr[open_], cl[open_], cr[open_]
         if not ge.size:
             break
         mid = (gl + gr) // 2
         cm = np.empty(len(ge))
-        for b in range(0, ge.size, CHUNK):
-            sl = slice(b, b + CHUNK)
+        for b in range(0, ge.size, rows):
+            sl = slice(b, b + rows)
             cm[sl] = evaluate(ge[sl], (mid[sl] / n[ge[sl]])[:, None])[:, 0]
         refused[ge[cm < threshold]] = True
         ge, gl, gr = np.r_[ge, ge], np.r_[gl, mid], np.r_[mid, gr]

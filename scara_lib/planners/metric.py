@@ -99,7 +99,9 @@ class MetricPlanResult(PathResult):
     switch_cost : float
     edge_checks : int
         Safe mode: diagonal moves certified during the search (a block of cells at a
-        time, so also moves out of states the search never expands).
+        time, so also moves out of states the search never expands; a move and its
+        reverse once).  For a goal cut off even from the free states, the moves
+        certified to find the reachable states level by level (far fewer).
     """
 
     cost: float
@@ -140,7 +142,7 @@ class _BlockMoves:
     Face moves: the dual grid's ``edges`` (safe mode, the seam).  Other moves:
     certified in safe mode; never across the θ1 seam.  The verdicts are the same as
     one :func:`~scara_lib.collision.certify_segments` per expanded state would give
-    (the same arithmetic, motion by motion), but they are decided for a whole block
+    (the same samples, motion by motion), but they are decided for a whole block
     of ``BLOCK``³ cells the first time the search expands a state in it: a search
     expands its states in patches, and one batch of a thousand motions costs about
     what a batch of twenty does.  A move and its reverse are one straight segment,
@@ -239,10 +241,12 @@ def _component(fg, decide=None):
     """The states reachable from the start, level by level (a breadth-first search on whole arrays).
 
     ``decide(src, j, n)``: which moves ``j`` from flat states ``src`` into the free,
-    unvisited states ``n`` may be taken (None: every one, a graph that holds the
-    search's).  Returns the (K·Pn,) bool mask, or None as soon as a goal state is reached.
-    A state is reached by one allowed move: ``decide`` is asked for each new state's
-    moves in turn, the next only where the one before was refused."""
+    unvisited states ``n`` may be taken, beyond the flat graph's own (its ``open_moves``
+    and elbow changes; None: those alone).  Returns the (K·Pn,) bool mask, or None as
+    soon as a goal state is reached (the start itself is not tested: :func:`_cut_off`
+    has said it is no goal).  A state is reached by one allowed move: ``decide`` is
+    asked for each new state's moves in turn, the next only where the one before was
+    refused."""
     free, steps, half, s0 = fg.allowed, fg.steps, fg.Pn, fg.start
     M = len(steps)
     visited = np.zeros(free.size, dtype=bool)
@@ -288,9 +292,10 @@ def _component(fg, decide=None):
 
 def _cut_off(fg) -> bool:
     """True when no goal state can be reached even if every move between two free states were allowed
-    (a graph that holds the search's, and is symmetric): breadth-first from the start and from the
-    goals at once, one level of the smaller frontier at a time, until a side runs out (cut off) or
-    the two meet."""
+    (a graph that holds the search's): breadth-first from the start and, backwards, from the goals at
+    once, one level of the smaller frontier at a time, until a side runs out (cut off) or the two meet.
+    The moves are their own reverses; an elbow change is one too, except that none leaves the start
+    (so the goals' side never steps onto the start by one)."""
     free, steps, half = fg.allowed, fg.steps, fg.Pn
     goals = np.flatnonzero(fg.goal)
     if not goals.size:
@@ -435,7 +440,9 @@ def plan_metric(robot: Scara, scene: Scene, *, method: str = "astar", connectivi
     # a goal cut off even where every move into a free state were allowed is cut off: the search would
     # expand every state it can reach, one by one; the same states, level by level on whole arrays
     out = None
-    if _cut_off(fg):
+    # (the heap search never reaches a state whose cost would overflow to inf: with costs that high,
+    # it is the one to ask)
+    if _cut_off(fg) and (switch_cost + float(w.max())) * fg.allowed.size < 1e300:
         decide = _decider(robot, dg, fg) if lazy is not None else None
         closed = _component(fg, decide)
         if closed is not None:
