@@ -437,10 +437,10 @@ def _fixed_point(T, D, moving, L, a, w, cap, exact, *, iterations=400, damping=0
     """Iterate ``T_k <- max(L_k, τ_k + τ_{k+1})`` (damped): every segment as short as its own constraints
     allow, given its neighbours (a fixed point meets every constraint).  Returns ``(T, converged)``.
 
-    The iteration need not converge: where it does not, it oscillates, and where it stops depends on the
-    rounding of the machine's arithmetic (a start made of it would make the motion differ from machine
-    to machine, and under changes of the waypoints of 1e-14); a smaller ``damping`` converges where a
-    larger one oscillates, in more iterations."""
+    The iteration need not converge within ``iterations``: it may oscillate, and then where it stops
+    depends on the rounding of the machine's arithmetic (a start made of it would make the motion differ
+    from machine to machine, and under changes of the waypoints of 1e-14), or creep; a smaller
+    ``damping`` converges where a larger one oscillates, in more iterations."""
     for _ in range(iterations):
         _, _, dV, tau = _blend_state(D, moving, T, a)
         new = np.maximum(L, tau[:-1] + tau[1:])

@@ -517,10 +517,9 @@ def _certify_by_gaps(evaluate, idx, n, delta, first, last, threshold, rows=CHUNK
     cl, cr = first[ge], last[ge]
     while ge.size:
         step = delta[ge] * (gr - gl) / n[ge]
+        # (infinite clearances, no obstacle at all, never come here: certify_motions accepts them first)
         bound = (cl + cr - step) / 2 - _ULPS * (np.abs(cl) + np.abs(cr) + step)
-        with np.errstate(invalid="ignore"):              # inf - inf: no obstacle at either end (settled)
-            open_ = (gr - gl >= 2) & ~(bound >= threshold) & ~refused[ge]
-        open_ &= ~(np.isinf(cl) & np.isinf(cr) & (cl > 0) & (cr > 0))
+        open_ = (gr - gl >= 2) & (bound < threshold) & ~refused[ge]
         ge, gl, gr, cl, cr = ge[open_], gl[open_], gr[open_], cl[open_], cr[open_]
         if not ge.size:
             break
