@@ -540,6 +540,60 @@ def test_what_the_student_prints_is_passed_on_in_order(mode, capsys):
     assert err.count("a warning") == 14
 
 
+@pytest.mark.skipif(not _report._FORK, reason="the cases run in a child process only where it can fork")
+def test_what_the_child_prints_reaches_the_caller_even_when_its_pipe_is_slow(monkeypatch, capsys):
+    """The parent takes the last case as passed as soon as the child's progress word moves
+    on, and then kills the child: text the child still held (or had not yet written to the
+    pipe) would be lost. Found on CI, where it happened now and then under load. Here the
+    child holds every message of printed text back 0.2 s, and the parent looks at the word
+    first after 0.05 s: with the word moved on before the text was sent, the text is lost
+    every time; the fix makes the timing irrelevant."""
+    send, progress, looked = _report._Sender._send, _report._Child.progress, []
+
+    def slow_send(self, msg):                   # the child's
+        if msg[0] in ("out", "err"):
+            time.sleep(0.2)
+        send(self, msg)
+
+    def late_progress(self):                    # the parent's
+        if not looked:
+            looked.append(1)
+            time.sleep(0.05)
+        return progress(self)
+
+    monkeypatch.setattr(_report._Sender, "_send", slow_send)   # forked: the child has it too
+    monkeypatch.setattr(_report._Child, "progress", late_progress)
+
+    calls = []
+
+    def student(cell, shape, connectivity=1):
+        calls.append(cell)                      # in the child: its own list
+        if len(calls) in (1, 14):               # the first and the last of the 14 cases
+            print("call", len(calls))
+        return neighbours(cell, shape, connectivity)
+
+    rep = check_neighbours(student, draw=False)
+    out = capsys.readouterr().out
+    assert rep.ok and rep.n_passed == 14
+    assert "call 1\n" in out and "call 14\n" in out, out
+    assert out.index("call 1\n") < out.index("call 14\n") < out.index("check_neighbours:")
+
+
+def test_a_line_printed_just_before_a_hang_is_shown(mode):
+    """A student finds an endless loop by printing: the line printed before it must be shown
+    beside the report, also when the child running the code is killed at its deadline."""
+    def student(cell, shape, connectivity=1):
+        print("starting", cell)
+        while True:
+            pass
+
+    rep, out, took = _timed_check(student)
+    assert rep.status == "failed" and "took longer than" in rep.text
+    assert out.startswith("starting (0, 0)\n"), out
+    assert out.index("starting (0, 0)") < out.index("check_neighbours:")
+    assert took < BOUND
+
+
 def test_input_is_refused_in_the_child():
     rep, out, took = _timed_check(lambda *a: input("cell? "), limits=dict(per_call=5, total=10))
     assert rep.status == "failed" and "EOFError: input() cannot be used while a self-check runs" in rep.text

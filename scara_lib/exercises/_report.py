@@ -654,9 +654,17 @@ class _Sender:
         self.sent = {"out": 0, "err": 0}
 
     def progress(self, k: int) -> None:
-        """Case ``k`` starts now (after any message about the case before)."""
+        """Case ``k`` starts now (after any message about the case before).
+
+        What the code printed in the cases before is sent first: the parent takes a
+        case as passed once the word says the next one runs, and may kill this child
+        at any moment after that (the last case, a later case's deadline), so text
+        still held here would be lost, or printed after the report.
+        """
         if os.getpid() != self.pid:             # a process forked by the student's code
             os._exit(0)
+        with self.lock:
+            self._flush()
         self.word[0] = (k << _T_BITS) | ((_now_us() - self.base_us) & _T_MASK)
 
     def __call__(self, *msg) -> None:
@@ -678,7 +686,9 @@ class _Sender:
                 text = text[:left] + "\n... (more of what your code printed is not shown)\n"
             self.sent[kind] += len(text)
             self.buf[kind].append(text)
-            if sum(map(len, self.buf[kind])) > 2000:
+            # line-buffered, as a terminal is: a line the code printed just before it hung
+            # must reach the caller before the child is killed at its deadline
+            if "\n" in text or sum(map(len, self.buf[kind])) > 2000:
                 self._flush()
 
     def _flush(self) -> None:
@@ -1237,8 +1247,8 @@ def _check_body(send: _Sender, student, cases: list[Case], call: Callable, start
                     if blob is not None and len(blob) > _MAX_BLOB:
                         blob = None
                 send("shown", k, shown, blob)
-    send.progress(len(cases))
     send("done", len(cases))
+    send.progress(len(cases))
 
 
 class _LocalRunner:
@@ -1389,7 +1399,8 @@ def run(name: str, student, cases: list[Case], *, call: Callable | None = None,
     judged in the child; only the texts of the report come back (and the failing
     answer, when it is drawn).  The child is a copy of this process, so what the
     student's code changes (its own globals, its arguments, the library) is not
-    seen afterwards; what it prints is passed on (up to 20,000 characters).  The
+    seen afterwards; what it prints is passed on line by line, before the report
+    (up to 20,000 characters a stream; a line cut off by the deadline is lost).  The
     environment variable ``SCARA_CHECK_FORK=0`` runs the cases in this process
     instead, as where fork is missing (Windows): see :func:`_deadline` for what
     that limit cannot stop.
