@@ -17,6 +17,7 @@ import pytest
 from scara_lib.floodfill import flood_fill
 from scara_lib.grid import MOVES, MOVES_26
 from scara_lib.search import StateGraph, bfs, fill_levels, flat
+from scara_lib.search.graph import edge_array
 
 
 # ----------------------------------------------------------------------------- the oracle (old code)
@@ -119,6 +120,37 @@ def test_flat_equals_the_old_layout(seed):
         else:
             assert new.dtype == old.dtype and new.shape == old.shape and new.flags.c_contiguous, name
             assert np.array_equal(new, old), name
+
+
+@pytest.mark.parametrize("seed", range(40))
+def test_edges_written_through_edge_array_are_laid_out_without_a_copy(seed):
+    """Safe mode writes its edges through edge_array: flat() then uses that buffer as
+    open_moves (no copy), with the same values as the old layout, read-only; a buffer
+    whose padding was written (not an edge of the grid) is copied instead, padding dropped."""
+    g = random_graph(seed)
+    if g.edges is None:
+        g = StateGraph(free=g.free, moves=g.moves, start=g.start, goals=g.goals,
+                       edges=np.random.default_rng(seed).random((g.layers, len(g.moves)) + g.shape) < 0.8,
+                       linked=g.linked)
+    old = old_flat_arrays(g)[2]
+    e = edge_array(g.layers, len(g.moves), g.shape)
+    assert e.shape == g.edges.shape and e.dtype == bool and not e.any()
+    e[...] = g.edges
+    fg = flat(StateGraph(free=g.free, moves=g.moves, start=g.start, goals=g.goals, edges=e, linked=g.linked))
+    assert np.shares_memory(fg.open_moves, e) and not fg.open_moves.flags.writeable
+    assert fg.open_moves.flags.c_contiguous and np.array_equal(fg.open_moves, old)
+    # a plain array with the same values: copied, the same layout
+    plain = flat(g).open_moves
+    assert not np.shares_memory(plain, g.edges) and np.array_equal(plain, old)
+    # the padding written behind the view's back: not used as is
+    e.base[(0, 0) + (0,) * len(g.shape)] = True
+    fg = flat(StateGraph(free=g.free, moves=g.moves, start=g.start, goals=g.goals, edges=e, linked=g.linked))
+    assert not np.shares_memory(fg.open_moves, e) and np.array_equal(fg.open_moves, old)
+    # a view of the buffer that is not the inner part (one layer of it): copied
+    if g.layers == 2:
+        sub = e[:1]
+        one = StateGraph(free=g.free[:1], moves=g.moves, start=(0,) + g.start[1:], goals=g.goals[:1], edges=sub)
+        assert not np.shares_memory(flat(one).open_moves, e)
 
 
 @pytest.mark.parametrize("seed", range(300))

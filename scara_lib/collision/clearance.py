@@ -1229,14 +1229,40 @@ def vertical_clearance(dxy, dz, radius):
 
     One box at a time, the minimum of the squares before the one square root (the
     same numbers: the root is monotonic): the (..., B) temporaries of a broadcast
-    over the grid's layers would be a gigabyte at 5 mm cells."""
+    over the grid's layers would be a gigabyte at 5 mm cells.  A large result is
+    made in blocks along its first axis, each small enough to stay in the cache
+    while every box passes over it (at 5 mm cells, half the time of whole-array
+    passes); the numbers are the same either way."""
+    dxy, dz = np.asarray(dxy, dtype=float), np.asarray(dz, dtype=float)
     shape = np.broadcast_shapes(dxy.shape, dz.shape)
-    best = np.full(shape[:-1], np.inf)
-    for k in range(shape[-1]):
-        np.minimum(best, dxy[..., k] * dxy[..., k] + dz[..., k] * dz[..., k], out=best)
+    nd, n_box = len(shape), shape[-1]
+    xx = (dxy * dxy).reshape((1,) * (nd - dxy.ndim) + dxy.shape)      # the squares, unbroadcast
+    zz = (dz * dz).reshape((1,) * (nd - dz.ndim) + dz.shape)
+    best = np.empty(shape[:-1])
+    if n_box == 0 or best.size == 0:
+        best.fill(np.inf)
+    elif nd == 1:
+        best[...] = np.min(xx + zz)
+    else:
+        per_row = max(1, best[0].size)
+        rows = max(1, _BLOCK // per_row)
+        tmp = np.empty((min(rows, shape[0]),) + shape[1:-1])
+        for i in range(0, shape[0], rows):
+            a = xx[i:i + rows] if xx.shape[0] > 1 else xx
+            b = zz[i:i + rows] if zz.shape[0] > 1 else zz
+            out = best[i:i + rows]
+            t = tmp[:len(out)]
+            np.add(a[..., 0], b[..., 0], out=out)
+            for k in range(1, n_box):
+                np.add(a[..., k], b[..., k], out=t)
+                np.minimum(out, t, out=out)
     np.sqrt(best, out=best)
     best -= radius
     return best
+
+
+#: elements of one block of :func:`vertical_clearance` (a few hundred kB of float64)
+_BLOCK = 1 << 15
 
 
 #: (configuration, box) pairs whose cheap distance bound exceeds the margin

@@ -31,6 +31,7 @@ from ..grid import ColumnIK, JointGrid, WorkspaceGrid, move_index
 from ..kinematics import IKReason, Scara, as_robot
 from .clearance import (arm_clearance, gap_z, min_clearance_over_boxes, moving_link_segments, quill_span,
                         rect_distance, vertical_clearance)
+from ..search.graph import edge_array
 from .motion import check_tolerance, certify_motions, max_point_speed, samples_needed
 
 __all__ = ["SafeMasks", "safe_cell_masks", "safe_cell_arrays", "safe_node_masks", "node_clearance"]
@@ -108,19 +109,39 @@ def _planar_moves(robot, B: BoxArrays, qa, qb, z, low_arm, low_quill, need, thr,
                            width=max(1, len(B.lo)), per_motion=len(z) * max(1, len(B.lo)))
 
 
-def _vertical_moves(robot, B: BoxArrays, x, y, z, low, need, thr, tolerance):
+#: elements of one block of the row-wise passes below (a few hundred kB)
+_BLOCK = 1 << 15
+
+
+def _runs(mask: np.ndarray) -> list[tuple[int, int]]:
+    """``(start, stop)`` of each run of True in the 1-D ``mask``."""
+    edges = np.flatnonzero(np.diff(np.concatenate([[False], np.asarray(mask, bool), [False]]).astype(np.int8)))
+    return list(zip(edges[::2].tolist(), edges[1::2].tolist()))
+
+
+def _vertical_moves(robot, B: BoxArrays, x, y, z, quill, need, thr, tolerance):
     """Moves of d alone between the heights ``z[t]`` and ``z[t + 1]`` (T - 1) of the end
-    effector above the points ``(x, y)`` (E,): only the quill moves.  (E, T - 1)."""
+    effector above the points ``(x, y)`` (E,): only the quill moves, from its clearance
+    ``quill[e, t]`` to ``quill[e, t + 1]`` (E, T).  (E, T - 1)."""
     E, T1 = need.shape
     if E == 0 or T1 == 0:
         return np.zeros(need.shape, dtype=bool)
     q_lo, q_hi, r_q = quill_span(robot)
     step = np.abs(np.diff(z))                                                         # (T - 1,): |Δd| = |Δz|
-    # certify_motions' own first test, taken here on the whole (E, T - 1) array: most moves
+    # certify_motions' own first test, taken here on the whole (E, T - 1) array (in blocks of
+    # rows that stay in the cache; the same arithmetic, so the same verdicts): most moves
     # are far from every box and pass it, and only the others need index arrays
-    need = need & (low >= thr)
-    ok = need & (low - step / 2 >= thr)
-    ee, tt = np.nonzero(need & ~ok)
+    ok = np.empty(need.shape, dtype=bool)
+    rows, open_ = max(1, _BLOCK // max(1, T1)), []
+    for i in range(0, E, rows):
+        qb = quill[i:i + rows]
+        lb = np.minimum(qb[:, :-1], qb[:, 1:])                                        # the lower end
+        nb = need[i:i + rows] & (lb >= thr)
+        ob = ok[i:i + rows]
+        np.greater_equal(lb - step / 2, thr, out=ob)
+        ob &= nb
+        open_.append(np.flatnonzero(nb & ~ob) + i * T1)
+    ee, tt = np.divmod(np.concatenate(open_), T1)
     if not ee.size:
         return ok
     dxy = rect_distance(np.asarray(x, float), np.asarray(y, float), B.lo, B.hi)      # (E, B)
@@ -132,7 +153,8 @@ def _vertical_moves(robot, B: BoxArrays, x, y, z, low, need, thr, tolerance):
         zs = za[e][:, None] + s * (zb[e] - za[e])[:, None]                            # (len, m)
         return vertical_clearance(dxy[ee[e]][:, None, :], gap_z(zs + q_lo, zs + q_hi, B.lo, B.hi), r_q)
 
-    ok[ee, tt] = certify_motions(quill_at, n, step[tt], low[ee, tt], thr, width=max(1, len(B.lo)))
+    low = np.minimum(quill[ee, tt], quill[ee, tt + 1])
+    ok[ee, tt] = certify_motions(quill_at, n, step[tt], low, thr, width=max(1, len(B.lo)))
     return ok
 
 
@@ -209,49 +231,66 @@ def safe_cell_arrays(robot: Scara, grid: WorkspaceGrid, boxes, ik: ColumnIK, ban
     if f_in.size:
         quill[f_in, c_in, h_in] = _quill_inside(X[f_in, c_in], Y[f_in, c_in], z_h[h_in] + q_lo, z_h[h_in] + q_hi,
                                                 B) - r_q
-    quill[:, :, ~ik.d_ok] = -np.inf                                                    # (F, C, H)
+    for h0, h1 in _runs(~ik.d_ok):                                                     # (F, C, H)
+        quill[:, :, h0:h1] = -np.inf                    # slices: a boolean index is 5x slower here
     cl = np.minimum(arm[..., None], quill[None])                                       # (2, F, C, H)
     free = cl >= thr
-    edges = np.zeros((2, 6, F, C, H), dtype=bool)
+    edges = edge_array(2, 6, (F, C, H))               # laid out for the fill: no copy there
     # -- horizontal moves: along f (axis 0) and c (axis 1), elbow by elbow.  certify_motions'
     # first test (both ends at least delta / 2 above the threshold: no sample between them is
-    # below it) decides most moves; it is taken here on the whole arrays, and only the
-    # columns it leaves open go to _planar_moves, in blocks (bounded gathers at any cell size)
+    # below it) decides almost every move (at 5 mm cells, all but 2 %); it is taken here, layer
+    # by layer, in blocks of rows that stay in the cache, and written straight into ``edges``.
+    # Only the column pairs it leaves open go to _planar_moves, with just the layers left open:
+    # its verdict on a layer does not depend on the other layers it is given.
     R1, R2 = max_point_speed(robot)
-    q_low = quill.min(axis=-1) if H else np.full((F, C), np.inf)                       # (F, C)
-    rows = max(1, (1 << 18) // H)
+    pairs = max(1, (1 << 18) // max(1, H))
     for axis in (0, 1):
         a = (slice(None), slice(0, F - 1), slice(None)) if axis == 0 else (slice(None), slice(None), slice(0, C - 1))
         b = (slice(None), slice(1, F), slice(None)) if axis == 0 else (slice(None), slice(None), slice(1, C))
-        need = free[a] & free[b]                                                       # (2, F', C', H)
+        Fp, Cp = (F - 1, C) if axis == 0 else (F, C - 1)
         # the same arithmetic as _planar_moves' and certify_motions', so the same verdicts
         half = (np.abs(t1[b] - t1[a]) * R1 + np.abs(t2[b] - t2[a]) * R2) / 2            # (2, F', C')
-        # a column pair passes at every layer when its lowest quill value does (x - half >= thr
-        # rises with x, rounding included): per layer only where that fails
-        q_col = np.minimum(q_low[a[1:]], q_low[b[1:]])                                  # (F', C')
-        fast = (np.minimum(arm[a], arm[b]) - half >= thr) & (q_col - half >= thr)       # (2, F', C')
-        ok = need & fast[..., None]
-        KK, FF, CC = np.nonzero((need & ~ok).any(axis=-1))
-        for s in range(0, KK.size, rows):
-            kk, ff, cc = KK[s:s + rows], FF[s:s + rows], CC[s:s + rows]
-            fb, cb = (ff + 1, cc) if axis == 0 else (ff, cc + 1)
-            qa = np.stack([t1[kk, ff, cc], t2[kk, ff, cc]], axis=-1)
-            qb = np.stack([t1[kk, fb, cb], t2[kk, fb, cb]], axis=-1)
-            ok[kk, ff, cc] = _planar_moves(robot, B, qa, qb, z_h, np.minimum(arm[kk, ff, cc], arm[kk, fb, cb]),
-                                           np.minimum(quill[ff, cc], quill[fb, cb]), need[kk, ff, cc], thr, tolerance)
+        arm_fast = np.minimum(arm[a], arm[b]) - half >= thr                             # (2, F', C')
+        out = edges[(slice(None), move_index(axis, +1)) + a[1:]]                        # (2, F', C', H), a view
+        slow = []                                                                       # (k, f, c, layers left)
+        step = max(1, (1 << 17) // max(1, Cp * H))
+        for f0 in range(0, Fp, step):
+            f1 = min(f0 + step, Fp)
+            if axis == 0:
+                ia, ib = (slice(f0, f1), slice(None)), (slice(f0 + 1, f1 + 1), slice(None))
+            else:
+                ia, ib = (slice(f0, f1), slice(0, C - 1)), (slice(f0, f1), slice(1, C))
+            q_pair = np.minimum(quill[ia], quill[ib])                                   # (rows, C', H)
+            for k in (0, 1):
+                need = free[k][ia] & free[k][ib]
+                o = out[k, f0:f1]
+                np.greater_equal(q_pair - half[k, f0:f1, :, None], thr, out=o)
+                o &= need
+                o &= arm_fast[k, f0:f1, :, None]
+                left = need & ~o
+                ff, cc = np.nonzero(left.any(axis=-1))
+                if ff.size:
+                    slow.append((np.full(ff.size, k), ff + f0, cc, left[ff, cc]))
+        if slow:
+            KK, FF, CC, LEFT = (np.concatenate(v) for v in zip(*slow))
+            for s in range(0, KK.size, pairs):
+                kk, ff, cc = KK[s:s + pairs], FF[s:s + pairs], CC[s:s + pairs]
+                fb, cb = (ff + 1, cc) if axis == 0 else (ff, cc + 1)
+                qa = np.stack([t1[kk, ff, cc], t2[kk, ff, cc]], axis=-1)
+                qb = np.stack([t1[kk, fb, cb], t2[kk, fb, cb]], axis=-1)
+                out[kk, ff, cc] |= _planar_moves(robot, B, qa, qb, z_h, np.minimum(arm[kk, ff, cc], arm[kk, fb, cb]),
+                                                 np.minimum(quill[ff, cc], quill[fb, cb]), LEFT[s:s + pairs], thr,
+                                                 tolerance)
         # one motion serves both directions of the move
-        edges[(slice(None), move_index(axis, +1)) + a[1:]] = ok
-        edges[(slice(None), move_index(axis, -1)) + b[1:]] = ok
-        del need, ok
+        edges[(slice(None), move_index(axis, -1)) + b[1:]] = out
     # -- vertical moves: only the quill slides (links 1-2 keep their clearance, the cells'),
     # so a move's verdict does not depend on the elbow: decided once for both matrices
     need = [free[k, :, :, :-1] & free[k, :, :, 1:] for k in (0, 1)]
-    ok = _vertical_moves(robot, B, X.reshape(-1), Y.reshape(-1), z_h,
-                         np.minimum(quill[..., :-1], quill[..., 1:]).reshape(F * C, H - 1),
+    ok = _vertical_moves(robot, B, X.reshape(-1), Y.reshape(-1), z_h, quill.reshape(F * C, H),
                          (need[0] | need[1]).reshape(F * C, H - 1), thr, tolerance).reshape(F, C, H - 1)
     for k in (0, 1):
-        edges[k, move_index(2, +1), :, :, :-1] = ok & need[k]
-        edges[k, move_index(2, -1), :, :, 1:] = ok & need[k]
+        np.logical_and(ok, need[k], out=edges[k, move_index(2, +1), :, :, :-1])
+        edges[k, move_index(2, -1), :, :, 1:] = edges[k, move_index(2, +1), :, :, :-1]
     del need, ok
     # -- elbow changes: the swing through θ2 = 0 at the columns of the band
     swing = np.zeros((F, C, H), dtype=bool)
@@ -366,8 +405,8 @@ def safe_node_masks(robot: Scara, jgrid: JointGrid, boxes, *, margin: float = 0.
         T1, T2 = np.meshgrid(t1, t2, indexing="ij")
         ee = robot.fk(T1, T2, 0.0).reshape(-1, 3)
         need = (free[..., :-1] & free[..., 1:]).reshape(n1 * n2, n3 - 1)
-        ok = _vertical_moves(robot, B, ee[:, 0], ee[:, 1], z, np.minimum(quill[..., :-1], quill[..., 1:]).reshape(
-            n1 * n2, n3 - 1), need, thr, tolerance).reshape(n1, n2, n3 - 1)
+        ok = _vertical_moves(robot, B, ee[:, 0], ee[:, 1], z, quill.reshape(n1 * n2, n3), need, thr,
+                             tolerance).reshape(n1, n2, n3 - 1)
         edges[move_index(2, +1), :, :, :-1] = ok
         edges[move_index(2, -1), :, :, 1:] = ok
     return SafeMasks(free=free[None], edges=edges[None], swing=None, clearance=cl[None], margin=float(margin),

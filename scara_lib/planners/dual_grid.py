@@ -260,7 +260,7 @@ def dual_grid(robot: Scara, scene: Scene, *, goal=None, start=None, crossover_de
         goal_ok = goal_valid & np.array([bool(pose_free(robot, ws, *q)) for q in goal_q])
     seam = _seam_moves(ik, grid.shape)
     if seam is not None:
-        edges = seam if edges is None else edges & seam
+        edges = seam if edges is None else np.logical_and(edges, seam, out=edges)     # in place: the fill's layout
     # the start and goal states are their own configurations (module docstring)
     free[s0] = True
     for k in (0, 1):

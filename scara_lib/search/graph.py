@@ -40,7 +40,7 @@ import numpy as np
 
 from .. import _checks
 
-__all__ = ["StateGraph", "FlatGraph", "flat"]
+__all__ = ["StateGraph", "FlatGraph", "flat", "edge_array"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -153,6 +153,47 @@ def _padded(lead: tuple, padded: tuple) -> tuple[np.ndarray, tuple]:
     return out, (slice(None),) * len(lead) + tuple(slice(1, -1) for _ in padded)
 
 
+def edge_array(K: int, M: int, shape: tuple) -> np.ndarray:
+    """An all-False ``edges`` array (K, M, *shape) that :func:`flat` lays out without a copy.
+
+    It is a view of the padded (M, K, *padded) buffer that ``FlatGraph.open_moves``
+    is a reshape of, the padding outside the view (and so False).  A graph whose
+    edges were written through it costs :func:`flat` no (M, K·Pn) copy: 115 MB at
+    5 mm cells in safe mode.
+
+    Examples
+    --------
+    >>> e = edge_array(2, 6, (3, 4, 5))
+    >>> e.shape, bool(e.any())
+    ((2, 6, 3, 4, 5), False)
+    """
+    padded = tuple(int(n) + 2 for n in shape)
+    buf, inner = _padded((int(M), int(K)), padded)
+    return np.moveaxis(buf[inner], 0, 1)
+
+
+def _open_moves_in_place(edges: np.ndarray, M: int, K: int, padded: tuple) -> np.ndarray | None:
+    """``open_moves`` (M, K·Pn) as a read-only reshape of the buffer behind ``edges``, if
+    ``edges`` is exactly the inner view :func:`edge_array` makes and its padding is still
+    all False; else None (then :func:`flat` copies)."""
+    base = edges.base
+    if not (isinstance(base, np.ndarray) and base.dtype == bool and base.shape == (M, K) + padded
+            and base.flags.c_contiguous):
+        return None
+    view = np.moveaxis(base[(slice(None), slice(None)) + tuple(slice(1, -1) for _ in padded)], 0, 1)
+    if view.shape != edges.shape or view.strides != edges.strides or view.ctypes.data != edges.ctypes.data:
+        return None
+    for d in range(len(padded)):                # the padding: the two end faces of each grid axis
+        face = [slice(None)] * base.ndim
+        for end in (0, -1):
+            face[2 + d] = end
+            if base[tuple(face)].any():
+                return None
+    out = base.reshape(M, -1).view()
+    out.setflags(write=False)
+    return out
+
+
 def flat(graph: StateGraph) -> FlatGraph:
     """The flat, padded layout of a graph (module docstring)."""
     K, shape = graph.layers, graph.shape
@@ -166,9 +207,11 @@ def flat(graph: StateGraph) -> FlatGraph:
     open_moves = None
     if graph.edges is not None:
         # (K, M, *shape) -> (M, K, *padded) -> (M, K·Pn): row j is move j out of every state
-        open_moves, inner_m = _padded((len(steps), K), padded)
-        open_moves[inner_m] = np.moveaxis(graph.edges, 1, 0)
-        open_moves = open_moves.reshape(len(steps), -1)
+        open_moves = _open_moves_in_place(graph.edges, len(steps), K, padded)
+        if open_moves is None:
+            open_moves, inner_m = _padded((len(steps), K), padded)
+            open_moves[inner_m] = np.moveaxis(graph.edges, 1, 0)
+            open_moves = open_moves.reshape(len(steps), -1)
     linked = None
     if graph.linked is not None:
         linked, inner_l = _padded((), padded)
