@@ -21,8 +21,9 @@ For each (planner, cell size) it records the wall-clock time and the CPU time
 (``time.process_time``) of the whole plan (the medians of ``--repeat`` runs; one run
 below 1 cm) and the seconds of each of its stages (``result.timings`` of the last
 timed run), the peak memory the plan
-allocates (``tracemalloc``, which numpy reports to; a separate run, so that
-tracing does not slow the timed ones), whether the goal was reached, the
+allocates (``tracemalloc``, which numpy reports to; a separate run before the
+timed ones, so that tracing does not slow them and they do not pay for the
+first touch of a larger grid's memory), whether the goal was reached, the
 states expanded (``result.n_expanded``: the states whose moves the search
 generated, the same meaning for every planner) and reached
 (``result.n_reached``), the moves and the path length.  A planner whose run
@@ -111,18 +112,21 @@ def measure(name, robot, scene, repeat):
     The CPU time (``time.process_time``: this process's, all its threads) is the one to compare on a shared
     machine: the wall-clock time also counts the time the process waited for a CPU that others held."""
     fn = PLANNERS[name]
-    times, cpu = [], []
-    for _ in range(repeat):
-        t, c = time.perf_counter(), time.process_time()
-        res = fn(robot, scene)
-        times.append(time.perf_counter() - t)
-        cpu.append(time.process_time() - c)
+    # the traced run first, untimed: it also pays for the first touch of the memory a larger grid
+    # needs, which on this course's virtual machines made a single 5 mm run of the paper's mode
+    # 0.8 s instead of 0.3 s (page faults count as CPU time too)
     tracemalloc.start()
     try:
         fn(robot, scene)
         peak = tracemalloc.get_traced_memory()[1] / 1e6
     finally:
         tracemalloc.stop()
+    times, cpu = [], []
+    for _ in range(repeat):
+        t, c = time.perf_counter(), time.process_time()
+        res = fn(robot, scene)
+        times.append(time.perf_counter() - t)
+        cpu.append(time.process_time() - c)
     return statistics.median(times), statistics.median(cpu), peak, res
 
 
