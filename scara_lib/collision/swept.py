@@ -29,9 +29,9 @@ from .. import _checks
 from ..data import BoxArrays, as_box_arrays
 from ..grid import ColumnIK, JointGrid, WorkspaceGrid, move_index
 from ..kinematics import IKReason, Scara, as_robot
+from ..search.graph import edge_array
 from .clearance import (arm_clearance, gap_z, min_clearance_over_boxes, moving_link_segments, quill_span,
                         rect_distance, vertical_clearance)
-from ..search.graph import edge_array
 from .motion import check_tolerance, certify_motions, max_point_speed, samples_needed
 
 __all__ = ["SafeMasks", "safe_cell_masks", "safe_cell_arrays", "safe_node_masks", "node_clearance"]
