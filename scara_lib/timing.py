@@ -342,8 +342,8 @@ _SLACK = 1e-12
 #: size would steer the search by the machine's arithmetic (two machines would end at two motions)
 _GAIN = 1e-9
 #: (damping, iterations) of the fixed-point start, tried in turn until one converges: 0.5 converges in
-#: 50 to 650 iterations where it converges at all; where it oscillates (on most grid paths of the
-#: bundled scenes), 0.02 converges in 1,300 to 5,000
+#: 50 to 650 iterations where it converges at all (past 400, 0.02 is tried instead); where it oscillates
+#: (on most grid paths of the bundled scenes), 0.02 converges in 1,300 to 5,000
 _FIXED_POINT_TRIES = ((0.5, 400), (0.02, 5000))
 
 
@@ -433,7 +433,7 @@ def _descend(T, D, moving, L, a, w, cap, exact, *, candidates=9, max_sweeps=60):
     return T
 
 
-def _fixed_point(T, D, moving, L, a, w, cap, exact, *, iterations=400, damping=0.5):
+def _fixed_point(T, D, moving, L, a, w, cap, exact, *, iterations, damping):
     """Iterate ``T_k <- max(L_k, τ_k + τ_{k+1})`` (damped): every segment as short as its own constraints
     allow, given its neighbours (a fixed point meets every constraint).  Returns ``(T, converged)``.
 

@@ -448,13 +448,14 @@ def test_validation_is_the_general_paths():
 
 @pytest.mark.parametrize("block", [1, 7, 1 << 15])
 @pytest.mark.parametrize("shapes", [((6, 5, 1, 3), (1, 1, 4, 3)), ((9, 1, 2), (1, 8, 2)), ((5, 3), (3,)),
-                                    ((4,), (4,)), ((7, 1, 0), (1, 2, 0)), ((0, 3, 2), (1, 1, 2))])
+                                    ((4,), (4,)), ((7, 1, 0), (1, 2, 0)), ((0, 3, 2), (1, 1, 2)),
+                                    ((4, 1), (3,)), ((4, 3), (1,))])
 def test_vertical_clearance_in_blocks_is_the_plain_formula(monkeypatch, block, shapes):
     """vertical_clearance makes its result in blocks of the first axis (the quill over a 5 mm
     grid); in blocks of any size it is min over boxes of sqrt(dxy² + dz²) - r, bit for bit."""
     rng = np.random.default_rng(len(shapes[0]) + block)
     dxy, dz = (np.where(rng.random(s) < 0.3, 0.0, rng.random(s)) for s in shapes)
-    monkeypatch.setattr(C, "_BLOCK", block)
+    monkeypatch.setattr(C, "_VC_BLOCK", block)
     got = C.vertical_clearance(dxy, dz, 0.025)
     shape = np.broadcast_shapes(dxy.shape, dz.shape)
     if shape[-1]:

@@ -337,3 +337,23 @@ def test_clearance_to_must_match_the_motions(clearance_to):
     with pytest.raises(InputError, match="clearance_to"):
         certify_segments(load_robot("cobra600"), _wall(), [0, 0, 0], [[0.1, 0, 0], [0.2, 0, 0]],
                          clearance_to=clearance_to)
+
+
+def test_certify_pairs_cuts_a_large_batch_into_runs_that_each_fit(monkeypatch):
+    """certify_pairs cuts its batch so that no run needs more than MAX_SAMPLES samples: with
+    MAX_SAMPLES = 310, motions of 156, 310 and 100 samples each fit alone, so the batch must
+    give each one's own verdict (a cut at half the budget put 156 + 310 in one run and raised)."""
+    from scara_lib.collision import motion
+    from scara_lib.collision.clearance import configuration_clearance
+    from scara_lib.collision.motion import certify_pairs
+    robot, boxes = load_robot("cobra600"), _wall()
+    q_a = np.array([[0.3, 0.4, 0.0], [0.3, 0.4, 0.0], [0.3, 0.4, 0.0], [-0.4, 1.9, 0.0]])
+    q_b = q_a + np.array([[0, 0, 0.07775], [0, 0, 0.15475], [0, 0, 0.04975], [0, 0, 0.1]])  # d moves alone
+    assert motion.samples_needed(robot, q_a, q_b, 5e-4).tolist() == [156, 310, 100, 200]
+    cl = [configuration_clearance(robot, boxes, *np.asarray(q).T).clearance for q in (q_a, q_b)]
+    monkeypatch.setattr(motion, "MAX_SAMPLES", 310)
+    alone = [bool(certify_pairs(robot, boxes, q_a[i:i + 1], q_b[i:i + 1], cl[0][i:i + 1], cl[1][i:i + 1])[0])
+             for i in range(len(q_a))]
+    assert certify_pairs(robot, boxes, q_a, q_b, cl[0], cl[1]).tolist() == alone
+    with pytest.raises(ValueError, match="MAX_SAMPLES"):               # one motion over it still raises
+        certify_pairs(robot, boxes, q_a[:1], q_a[:1] + [0, 0, 0.2], cl[0][:1], cl[0][:1])

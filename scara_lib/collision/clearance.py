@@ -476,7 +476,7 @@ def configuration_clearance(robot: Scara, boxes, theta1, theta2, d) -> Configura
         st, B, table = hit[2:]
         t1, t2, dd = float(theta1), float(theta2), float(d)
         if st is not None and math.isfinite(t1) and math.isfinite(t2) and math.isfinite(dd):
-            c, j, k = _clearance_one(st, B, table, t1, t2, dd)
+            c, j, k = _clearance_one(st, table, t1, t2, dd)
             return ConfigurationClearance(np.array(c), np.array(j, _INTP), np.array(k, _INTP))
         return _configuration_clearance_general(robot, B, t1, t2, dd)
     st = _fast_structure(robot)
@@ -492,7 +492,7 @@ def configuration_clearance(robot: Scara, boxes, theta1, theta2, d) -> Configura
     if th[0].size == 1:
         t1, t2, dd = (float(v.reshape(())) for v in th)
         if math.isfinite(t1) and math.isfinite(t2) and math.isfinite(dd):
-            c, j, k = _clearance_one(st, B, table, t1, t2, dd)
+            c, j, k = _clearance_one(st, table, t1, t2, dd)
             return ConfigurationClearance(np.full(shape, c), np.full(shape, j, dtype=np.intp),
                                           np.full(shape, k, dtype=np.intp))
         return _configuration_clearance_general(robot, B, theta1, theta2, d)
@@ -812,7 +812,7 @@ def _d2_vert_py(z0, uz, lz, hz, static) -> float:
     return (f if f < fmin else fmin) + static
 
 
-def _clearance_one(st: _Structure, B: BoxArrays, table: list, t1: float, t2: float, d: float):
+def _clearance_one(st: _Structure, table: list, t1: float, t2: float, d: float):
     """One finite configuration: ``(clearance, link, box)`` as Python numbers.
 
     Every (link, box) pair gets a lower bound of its clearance (its ``key``); the
@@ -1236,8 +1236,10 @@ def vertical_clearance(dxy, dz, radius):
     dxy, dz = np.asarray(dxy, dtype=float), np.asarray(dz, dtype=float)
     shape = np.broadcast_shapes(dxy.shape, dz.shape)
     nd, n_box = len(shape), shape[-1]
-    xx = (dxy * dxy).reshape((1,) * (nd - dxy.ndim) + dxy.shape)      # the squares, unbroadcast
+    # the squares, unbroadcast but for the box axis (views: a size-1 box axis is repeated)
+    xx = (dxy * dxy).reshape((1,) * (nd - dxy.ndim) + dxy.shape)
     zz = (dz * dz).reshape((1,) * (nd - dz.ndim) + dz.shape)
+    xx, zz = (np.broadcast_to(v, v.shape[:-1] + (n_box,)) for v in (xx, zz))
     best = np.empty(shape[:-1])
     if n_box == 0 or best.size == 0:
         best.fill(np.inf)
@@ -1245,7 +1247,7 @@ def vertical_clearance(dxy, dz, radius):
         best[...] = np.min(xx + zz)
     else:
         per_row = max(1, best[0].size)
-        rows = max(1, _BLOCK // per_row)
+        rows = max(1, _VC_BLOCK // per_row)
         tmp = np.empty((min(rows, shape[0]),) + shape[1:-1])
         for i in range(0, shape[0], rows):
             a = xx[i:i + rows] if xx.shape[0] > 1 else xx
@@ -1262,7 +1264,7 @@ def vertical_clearance(dxy, dz, radius):
 
 
 #: elements of one block of :func:`vertical_clearance` (a few hundred kB of float64)
-_BLOCK = 1 << 15
+_VC_BLOCK = 1 << 15
 
 
 #: (configuration, box) pairs whose cheap distance bound exceeds the margin

@@ -657,12 +657,14 @@ def certify_pairs(robot: Scara, boxes, q_from, q_to, clearance_from, clearance_t
         ends.append(v)
     if M == 0:
         return np.zeros(0, dtype=bool)
-    # samples_needed refuses a batch over MAX_SAMPLES in total: cut the batch where the
-    # running count of samples would pass half of it (a single motion over it still raises)
-    n = _sample_counts(robot, q_a, q_b, tolerance)[1]
-    cut = np.searchsorted(np.cumsum(n), np.arange(1, int(n.sum() // (MAX_SAMPLES // 2)) + 1) * (MAX_SAMPLES // 2))
+    # samples_needed refuses a batch over MAX_SAMPLES in total: cut the batch greedily into runs
+    # that stay within it (a single motion over it still raises)
+    cs = np.cumsum(_sample_counts(robot, q_a, q_b, tolerance)[1])
     out = np.zeros(M, dtype=bool)
-    for lo, hi in zip(np.r_[0, cut], np.r_[cut, M]):
-        if hi > lo:
-            out[lo:hi] = _certify(robot, B, q_a[lo:hi], q_b[lo:hi], ends[0][lo:hi], ends[1][lo:hi], margin, tolerance)
+    lo = 0
+    while lo < M:
+        done = int(cs[lo - 1]) if lo else 0
+        hi = max(lo + 1, int(np.searchsorted(cs, done + MAX_SAMPLES, side="right")))
+        out[lo:hi] = _certify(robot, B, q_a[lo:hi], q_b[lo:hi], ends[0][lo:hi], ends[1][lo:hi], margin, tolerance)
+        lo = hi
     return out

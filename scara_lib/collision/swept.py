@@ -109,8 +109,8 @@ def _planar_moves(robot, B: BoxArrays, qa, qb, z, low_arm, low_quill, need, thr,
                            width=max(1, len(B.lo)), per_motion=len(z) * max(1, len(B.lo)))
 
 
-#: elements of one block of the row-wise passes below (a few hundred kB)
-_BLOCK = 1 << 15
+#: elements of one block of the row-wise passes below (about 1 MB of float64: they stay in the cache)
+_BLOCK = 1 << 17
 
 
 def _runs(mask: np.ndarray) -> list[tuple[int, int]]:
@@ -225,7 +225,7 @@ def safe_cell_arrays(robot: Scara, grid: WorkspaceGrid, boxes, ik: ColumnIK, ban
     quill = vertical_clearance(dxy[:, :, None, :], gap_z(z_h + q_lo, z_h + q_hi, B.lo, B.hi)[None, None], r_q)
     # the axis meets a box: its exact (negative) value.  Only where the axis is over a box's
     # footprint (dxy = 0) can it be; the columns first, so the layers of the others are not scanned
-    f_col, c_col = np.nonzero((dxy == 0).any(axis=-1)) if dxy.shape[-1] else (np.zeros(0, int),) * 2
+    f_col, c_col = np.nonzero((dxy == 0).any(axis=-1))
     i_col, h_in = np.nonzero(quill[f_col, c_col] <= -r_q)
     f_in, c_in = f_col[i_col], c_col[i_col]
     if f_in.size:
@@ -253,7 +253,7 @@ def safe_cell_arrays(robot: Scara, grid: WorkspaceGrid, boxes, ik: ColumnIK, ban
         arm_fast = np.minimum(arm[a], arm[b]) - half >= thr                             # (2, F', C')
         out = edges[(slice(None), move_index(axis, +1)) + a[1:]]                        # (2, F', C', H), a view
         slow = []                                                                       # (k, f, c, layers left)
-        step = max(1, (1 << 17) // max(1, Cp * H))
+        step = max(1, _BLOCK // max(1, Cp * H))
         for f0 in range(0, Fp, step):
             f1 = min(f0 + step, Fp)
             if axis == 0:

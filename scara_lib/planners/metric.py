@@ -31,7 +31,7 @@ checked, as the paper does not check the face moves either).  With
 ``safe=True`` the face moves and elbow changes are those of the safe masks
 (:func:`scara_lib.plan` with ``safe=True`` has the same graph) and a diagonal
 move is certified, as :func:`~scara_lib.verify_motion` would, when the search first
-expands a state near it (:func:`~scara_lib.collision.certify_pairs`: every move out
+expands a state near it (:func:`~scara_lib.collision.motion.certify_pairs`: every move out
 of a block of 8 x 8 x 8 cells in one batch; a move and its reverse once).
 
 A goal that is cut off makes the search expand every state it can reach.  When
@@ -155,7 +155,7 @@ class _BlockMoves:
         self.robot, self.dg, self.moves, self.fg = robot, dg, np.asarray(moves), fg
         self.blocks = {}
         self.checked = 0
-        self.Pn, (_, self.Cp, self.Hp) = fg.Pn, fg.padded        # plain integers: fg.Pn is a numpy product
+        self.Pn, (_, self.Cp, self.Hp) = fg.Pn, fg.padded        # plain integers, read once (Pn is a property)
         self.reverse = np.array([int(np.flatnonzero((self.moves == -v).all(axis=1))[0]) for v in self.moves])
 
     def __call__(self, s, move_ids):
@@ -444,12 +444,11 @@ def plan_metric(robot: Scara, scene: Scene, *, method: str = "astar", connectivi
     # it is the one to ask)
     if _cut_off(fg) and (switch_cost + float(w.max())) * fg.allowed.size < 1e300:
         decide = _decider(robot, dg, fg) if lazy is not None else None
-        closed = _component(fg, decide)
-        if closed is not None:
-            count = int(closed.sum())
-            out = HeapResult(goal_state=None, cost=math.nan, n_expanded=count, n_reached=count, closed=closed,
-                             parent=array("q"))
-            lazy = decide
+        closed = _component(fg, decide)            # never None: no goal is reachable even with every move
+        count = int(closed.sum())
+        out = HeapResult(goal_state=None, cost=math.nan, n_expanded=count, n_reached=count, closed=closed,
+                         parent=array("q"))
+        lazy = decide
     if out is None:
         out = heap_search(fg, costs=w, switch_cost=float(switch_cost), heuristic=h, allowed=lazy)
     t3 = time.perf_counter()
