@@ -39,7 +39,9 @@ MASK_BYTES_PER_CELL = 4
 #: masks, the fill's temporaries)
 DUAL_GRID_PAPER = 72
 #: the same with ``safe=True`` (the masks of every move too, the clearance of every
-#: state), plus per box (measured: about 72 bytes a cell at 1 cm and 5 mm cells, 1 to 4 boxes)
+#: state), plus per box.  Measured: about 31-34 bytes a cell for ``plan`` at 1 cm and 5 mm
+#: cells (4 boxes; it keeps no clearance array), 16 more where the array is kept
+#: (``dual_grid``, the metric search); the constants stay on the safe side
 DUAL_GRID_SAFE, DUAL_GRID_SAFE_PER_BOX = 96, 2
 #: bytes per node of a joint-space plan (free mask, levels, goal mask, clearances)
 JOINT_GRID_PAPER, JOINT_GRID_SAFE = 48, 112

@@ -549,15 +549,43 @@ class Workspace(_checks.ArrayEq):
         self.__dict__.update(state)
         self.__post_init__()
 
-    def matrices(self) -> np.ndarray:
+    def matrices(self, *, over: np.ndarray | None = None) -> np.ndarray:
         """The two matrices of Fig. 12 before the fill, (2, F, C, H) int32.
 
         -1 obstacle, -2 the start (in its solution's matrix only), -3 the goal
         (in both), 0 elsewhere.
+
+        Parameters
+        ----------
+        over : ndarray of int32, (2, F, C, H), optional
+            A fill's levels (-1 where not reached), writeable: the matrices
+            *after* the fill are written over it and it is returned, each state's
+            level where it is > 0 and the value before the fill elsewhere (no
+            second array: 74 MB at 5 mm cells).
+
+        Examples
+        --------
+        >>> from scara_lib import load_robot, load_scene
+        >>> ws = discretize(load_robot("cobra600"), load_scene("fig08_environment"))
+        >>> m = ws.matrices()
+        >>> m.shape, sorted(np.unique(m).tolist())
+        ((2, 69, 69, 34), [-3, -2, -1, 0])
         """
-        m = np.zeros((2,) + self.obstacle_cells.shape, dtype=np.int32)
-        m[:, self.obstacle_cells] = -1
-        m[(slice(None),) + tuple(self.goal_cell)] = -3
+        if over is None:
+            m = np.zeros((2,) + self.obstacle_cells.shape, dtype=np.int32)
+            m[:, self.obstacle_cells] = -1
+        else:
+            m = over
+            if m.shape != (2,) + self.obstacle_cells.shape or m.dtype != np.int32:
+                raise ValueError(f"over must be an int32 array of shape {(2,) + self.obstacle_cells.shape}, "
+                                 f"got {m.dtype} {m.shape}")
+            np.maximum(m, 0, out=m)                     # not reached (-1) and the start (0): 0, the levels kept
+            for k in (0, 1):
+                np.copyto(m[k], -1, where=self.obstacle_cells & (m[k] == 0))
+        # a level > 0 is kept at the goal and at the start too (only a fill's array has one)
+        for k in (0, 1):
+            if m[(k,) + tuple(self.goal_cell)] <= 0:
+                m[(k,) + tuple(self.goal_cell)] = -3
         m[(self.start_elbow.index,) + tuple(self.start_cell)] = -2
         return m
 

@@ -17,7 +17,7 @@ import pytest
 from scara_lib.floodfill import flood_fill
 from scara_lib.grid import MOVES, MOVES_26
 from scara_lib.search import StateGraph, bfs, fill_levels, flat
-from scara_lib.search.graph import edge_array
+from scara_lib.search.graph import edge_array, state_array
 
 
 # ----------------------------------------------------------------------------- the oracle (old code)
@@ -153,6 +153,43 @@ def test_edges_written_through_edge_array_are_laid_out_without_a_copy(seed):
         assert not np.shares_memory(flat(one).open_moves, e)
 
 
+@pytest.mark.parametrize("seed", range(150))
+def test_goal_states_are_the_old_goal_mask(seed):
+    """flat() keeps the goal as its states: sorted, int64, exactly the old padded mask's nonzero
+    entries; ``goal``, formed from them when asked for, is that mask (read-only, formed once)."""
+    g = random_graph(seed)
+    fg = flat(g)
+    old_goal = old_flat_arrays(g)[1]
+    assert fg.goal_states.dtype == np.int64
+    assert np.array_equal(fg.goal_states, np.flatnonzero(old_goal))
+    assert np.array_equal(fg.goal, old_goal) and not fg.goal.flags.writeable and fg.goal is fg.goal
+
+
+@pytest.mark.parametrize("seed", range(40))
+def test_free_written_through_state_array_is_laid_out_without_a_copy(seed):
+    """Safe mode writes ``free`` through state_array: flat() then uses that buffer as ``allowed``
+    (no copy), read-only, with the old layout's values; a buffer whose padding was written, a
+    view that is not its inner part, or a plain array is copied instead."""
+    g = random_graph(seed)
+    old = old_flat_arrays(g)[0]
+    f = state_array(g.layers, g.shape)
+    assert f.shape == g.free.shape and f.dtype == bool and not f.any()
+    f[...] = g.free
+    fg = flat(StateGraph(free=f, moves=g.moves, start=g.start, goals=g.goals, edges=g.edges, linked=g.linked))
+    assert np.shares_memory(fg.allowed, f) and not fg.allowed.flags.writeable
+    assert fg.allowed.flags.c_contiguous and np.array_equal(fg.allowed, old)
+    lv, lv_plain = fill_levels(StateGraph(free=f, moves=g.moves, start=g.start, goals=g.goals, edges=g.edges,
+                                          linked=g.linked)), fill_levels(g)
+    assert np.array_equal(lv.flat_dist, lv_plain.flat_dist) and np.array_equal(f, g.free)   # not modified
+    assert not np.shares_memory(flat(g).allowed, g.free)
+    f.base[(0,) * (1 + len(g.shape))] = True                  # the padding written behind the view's back
+    fg = flat(StateGraph(free=f, moves=g.moves, start=g.start, goals=g.goals, edges=g.edges, linked=g.linked))
+    assert not np.shares_memory(fg.allowed, f) and np.array_equal(fg.allowed, old)
+    if g.layers == 2:
+        one = StateGraph(free=f[:1], moves=g.moves, start=(0,) + g.start[1:], goals=g.goals[:1])
+        assert not np.shares_memory(flat(one).allowed, f)
+
+
 @pytest.mark.parametrize("seed", range(300))
 def test_bfs_equals_the_old_loop(seed):
     g = random_graph(seed)
@@ -171,6 +208,10 @@ def test_bfs_equals_the_old_loop(seed):
     assert np.array_equal(fg.allowed, allowed_before)          # the input is not modified
     # without ``dist`` the levels are the same too
     assert _same_levels(bfs(fg.allowed, fg.start, fg.goal, fg.steps, **kw)[0], old[0])
+    # the goal given as its states (fill_levels' way) instead of a mask: the same fill
+    d_states = np.full(fg.allowed.size, -1, np.int32)
+    by_states = bfs(fg.allowed, fg.start, fg.goal_states, fg.steps, dist=d_states, **kw)
+    assert _same_levels(by_states[0], old[0]) and by_states[1:] == old[1:] and np.array_equal(d_states, d_old)
 
 
 def test_random_graphs_cover_every_case():
@@ -225,3 +266,15 @@ def test_flood_fill_equals_the_old_loop(seed):
     old_frontiers = [np.stack(np.unravel_index(v, pshape), axis=-1) - 1 for v in levels]
     assert len(res.frontiers) == len(old_frontiers)
     assert all(np.array_equal(a, b) for a, b in zip(res.frontiers, old_frontiers))
+
+
+def test_fill_levels_leaves_dist_writeable_only_when_asked():
+    """plan() owns the fill's distances and writes the matrices over them; every other caller
+    gets them read-only."""
+    g = random_graph(3)
+    ro, rw = fill_levels(g), fill_levels(g, writeable=True)
+    assert not ro.dist.flags.writeable and not ro.flat_dist.flags.writeable
+    assert rw.dist.flags.writeable and rw.flat_dist.flags.writeable
+    assert np.array_equal(ro.flat_dist, rw.flat_dist)
+    rw.dist[...] = 5
+    assert (rw.flat_dist.reshape((g.layers,) + tuple(n + 2 for n in g.shape))[:, 0] == -1).all()

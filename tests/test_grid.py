@@ -281,3 +281,45 @@ def test_a_workspace_over_its_memory_limit_is_refused_before_the_mask_is_allocat
     finally:
         tracemalloc.stop()
     assert peak < 2**20, f"{peak / 2**20:.1f} MiB allocated before the refusal"
+
+
+@pytest.mark.parametrize("seed", range(12))
+def test_matrices_over_a_fill_are_the_matrices_with_its_levels(seed):
+    """``matrices(over=dist)`` writes the filled matrices over ``dist`` and returns it: each
+    level > 0 kept (at obstacle cells, the start and the goal too), the values before the
+    fill elsewhere -- what ``m = matrices(); m[dist > 0] = dist[dist > 0]`` gives."""
+    from scara_lib import load_robot, load_scene
+    rng = np.random.default_rng(seed)
+    robot = load_robot("cobra600")
+    scene = dataclasses.replace(load_scene("fig08_environment"), cell_size=float(rng.choice([0.04, 0.05])))
+    ws = discretize(robot, scene)
+    shape = (2,) + ws.obstacle_cells.shape
+    dist = np.where(rng.random(shape) < 0.4, -1, rng.integers(1, 60, size=shape)).astype(np.int32)
+    s0 = (ws.start_elbow.index,) + tuple(ws.start_cell)
+    dist[s0] = 0
+    g = tuple(ws.goal_cell)
+    for k in (0, 1):                                  # the goal reached in one matrix, not (or maybe) in the other
+        dist[(k,) + g] = [int(rng.integers(1, 60)), -1][k] if seed % 2 else -1
+    want = ws.matrices()
+    mark = dist > 0
+    want[mark] = dist[mark]
+    buf = dist.copy()
+    got = ws.matrices(over=buf)
+    assert got is buf and got.dtype == np.int32 and np.array_equal(got, want)
+    assert (mark & ws.obstacle_cells[None]).any() and (~mark & ws.obstacle_cells[None]).any()
+    # over a strided view (plan's: the fill's padded buffer) too
+    padded = np.full((2,) + tuple(n + 2 for n in shape[1:]), 7, np.int32)
+    view = padded[:, 1:-1, 1:-1, 1:-1]
+    view[...] = dist
+    assert np.array_equal(ws.matrices(over=view), want) and (padded[:, 0] == 7).all()
+
+
+def test_matrices_over_a_wrong_array_raise_naming_it():
+    from scara_lib import load_robot, load_scene
+    ws = discretize(load_robot("cobra600"), dataclasses.replace(load_scene("fig08_environment"), cell_size=0.05))
+    shape = (2,) + ws.obstacle_cells.shape
+    for bad in (np.zeros(shape, np.int64), np.zeros(shape[1:], np.int32), np.zeros((1,) + shape[1:], np.int32)):
+        before = bad.copy()
+        with pytest.raises(ValueError, match="over must be an int32 array of shape"):
+            ws.matrices(over=bad)
+        assert np.array_equal(bad, before)

@@ -179,6 +179,34 @@ def test_safe_cell_arrays_are_the_masks_arrays():
         np.testing.assert_array_equal(got, want)
 
 
+@pytest.mark.parametrize("case", MASK_CASES[:3], ids=[_mid(c) for c in MASK_CASES[:3]])
+def test_the_clearance_by_link_is_the_clearance_array(case):
+    """safe_cell_arrays(by_link=True) keeps the clearance as links 1-2 per column and the quill
+    per cell: every state's value, and the array it forms, equal the (2, F, C, H) array bit for
+    bit; a state's own value (the start's, a goal's) replaces its cell's, in both."""
+    from scara_lib.collision.swept import CellClearance, safe_cell_arrays
+    robot, scene, grid, band, masks, valid, q = _masks(*case)
+    ik = column_ik(robot, grid)
+    free, edges, swing, by_link = safe_cell_arrays(robot, grid, scene.obstacles, ik, band, margin=case[3],
+                                                   tolerance=TOL, by_link=True)
+    assert isinstance(by_link, CellClearance)
+    for got, want in ((free, masks.free), (edges, masks.edges), (swing, masks.swing)):
+        np.testing.assert_array_equal(got, want)
+    full = by_link.array()
+    assert full.shape == masks.clearance.shape and full.flags.writeable
+    assert full.tobytes() == masks.clearance.tobytes()
+    rng = np.random.default_rng(7)
+    states = [tuple(int(rng.integers(n)) for n in full.shape) for _ in range(200)]
+    assert all(by_link[st] == masks.clearance[st] for st in states)
+    by_link[states[0]] = -0.5
+    by_link[states[0]] = 0.125                                  # the last value given counts
+    assert by_link[states[0]] == 0.125 and by_link.array()[states[0]] == 0.125
+    assert by_link[states[1]] == masks.clearance[states[1]]
+    other = by_link.array()
+    other[states[0]] = masks.clearance[states[0]]
+    assert other.tobytes() == masks.clearance.tobytes()       # only that state changed
+
+
 def test_safe_node_masks_are_verify_motions():
     robot, scene = random_scene("paper_scara", 53, 0.13, n_boxes=CROWDED)
     jg = JointGrid.for_robot(robot, (math.radians(20), math.radians(20), 0.1))

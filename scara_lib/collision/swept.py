@@ -29,12 +29,12 @@ from .. import _checks
 from ..data import BoxArrays, as_box_arrays
 from ..grid import ColumnIK, JointGrid, WorkspaceGrid, move_index
 from ..kinematics import IKReason, Scara, as_robot
-from ..search.graph import edge_array
+from ..search.graph import edge_array, state_array
 from .clearance import (arm_clearance, gap_z, min_clearance_over_boxes, moving_link_segments, quill_span,
                         rect_distance, vertical_clearance)
 from .motion import check_tolerance, certify_motions, max_point_speed, samples_needed
 
-__all__ = ["SafeMasks", "safe_cell_masks", "safe_cell_arrays", "safe_node_masks", "node_clearance"]
+__all__ = ["SafeMasks", "CellClearance", "safe_cell_masks", "safe_cell_arrays", "safe_node_masks", "node_clearance"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -203,12 +203,51 @@ def safe_cell_masks(robot: Scara, grid: WorkspaceGrid, boxes, ik: ColumnIK, band
                      tolerance=float(tolerance))
 
 
+class CellClearance:
+    """The clearance of the dual grid's states kept by link: ``min(arm[k, f, c], quill[f, c, h])``.
+
+    Links 1-2 depend on the column only (``arm`` (2, F, C)), the quill on the cell
+    (``quill`` (F, C, H)); the (2, F, C, H) array they make (147 MB at 5 mm cells)
+    is formed only by :meth:`array`.  A state may be given its own value
+    (``cl[k, f, c, h] = v``: the start's and the goal's configurations).
+
+    Examples
+    --------
+    >>> cl = CellClearance(np.array([[[0.1]], [[0.3]]]), np.array([[[0.2, 0.05]]]))
+    >>> float(cl[1, 0, 0, 0]), float(cl[0, 0, 0, 1])
+    (0.2, 0.05)
+    >>> cl[1, 0, 0, 0] = 0.25
+    >>> cl.array()[:, 0, 0].tolist()
+    [[0.1, 0.05], [0.25, 0.05]]
+    """
+
+    def __init__(self, arm: np.ndarray, quill: np.ndarray):
+        self.arm, self.quill, self._own = arm, quill, {}
+
+    def __getitem__(self, state) -> np.float64:
+        k, f, c, h = (int(v) for v in state)
+        if (k, f, c, h) in self._own:
+            return self._own[(k, f, c, h)]
+        return np.minimum(self.arm[k, f, c], self.quill[f, c, h])
+
+    def __setitem__(self, state, value) -> None:
+        self._own[tuple(int(v) for v in state)] = np.float64(value)
+
+    def array(self) -> np.ndarray:
+        """The (2, F, C, H) array of every state's clearance (a new, writeable array)."""
+        out = np.minimum(self.arm[..., None], self.quill[None])
+        for state, value in self._own.items():
+            out[state] = value
+        return out
+
+
 def safe_cell_arrays(robot: Scara, grid: WorkspaceGrid, boxes, ik: ColumnIK, band: np.ndarray, *,
-                     margin: float = 0.0, tolerance: float = 5e-4) -> tuple[np.ndarray, ...]:
+                     margin: float = 0.0, tolerance: float = 5e-4, by_link: bool = False) -> tuple:
     """:func:`safe_cell_masks` as four writeable arrays ``(free, edges, swing, clearance)``
     (the same parameters, the same shapes), which
     :func:`~scara_lib.planners.dual_grid.dual_grid` owns and edits without copying them
-    (hundreds of MB at 5 mm cells)."""
+    (hundreds of MB at 5 mm cells).  With ``by_link``, ``clearance`` is a
+    :class:`CellClearance` instead (the (2, F, C, H) array not formed)."""
     as_robot(robot)
     tolerance = check_tolerance(tolerance)
     B = as_box_arrays(boxes)
@@ -233,8 +272,9 @@ def safe_cell_arrays(robot: Scara, grid: WorkspaceGrid, boxes, ik: ColumnIK, ban
                                                 B) - r_q
     for h0, h1 in _runs(~ik.d_ok):                                                     # (F, C, H)
         quill[:, :, h0:h1] = -np.inf                    # slices: a boolean index is 5x slower here
-    cl = np.minimum(arm[..., None], quill[None])                                       # (2, F, C, H)
-    free = cl >= thr
+    # min(arm, quill) >= thr, without the (2, F, C, H) float array; laid out for the fill
+    free = state_array(2, (F, C, H))
+    np.logical_and((arm >= thr)[..., None], (quill >= thr)[None], out=free)           # (2, F, C, H)
     edges = edge_array(2, 6, (F, C, H))               # laid out for the fill: no copy there
     # -- horizontal moves: along f (axis 0) and c (axis 1), elbow by elbow.  certify_motions'
     # first test (both ends at least delta / 2 above the threshold: no sample between them is
@@ -300,7 +340,8 @@ def safe_cell_arrays(robot: Scara, grid: WorkspaceGrid, boxes, ik: ColumnIK, ban
         qb = np.stack([t1[1, ff, cc], t2[1, ff, cc]], axis=-1)
         swing[ff, cc] = _planar_moves(robot, B, qa, qb, z_h, np.minimum(arm[0, ff, cc], arm[1, ff, cc]),
                                       quill[ff, cc], free[0, ff, cc] & free[1, ff, cc], thr, tolerance)
-    return free, edges, swing, cl
+    cl = CellClearance(arm, quill)
+    return free, edges, swing, (cl if by_link else cl.array())
 
 
 # ---------------------------------------------------------------- the joint grid

@@ -52,7 +52,7 @@ from .. import _checks, budget
 from ..collision.cells import cell_masks, pose_free
 from ..collision.clearance import configuration_clearance
 from ..collision.motion import certify_segments
-from ..collision.swept import safe_cell_arrays
+from ..collision.swept import CellClearance, safe_cell_arrays
 from ..data import Scene
 from ..grid import MOVES, ColumnIK, Workspace, WorkspaceGrid, column_ik, discretize, move_index
 from ..kinematics import Elbow, IKReason, Scara
@@ -220,6 +220,15 @@ def dual_grid(robot: Scara, scene: Scene, *, goal=None, start=None, crossover_de
     >>> g.free.shape, g.cross.shape, g.edges is None, int(g.goals.sum())
     ((2, 69, 69, 34), (69, 69, 34), True, 2)
     """
+    return _dual_grid(robot, scene, goal=goal, start=start, crossover_deg=crossover_deg, safe=safe, margin=margin,
+                      tolerance=tolerance, memory_limit=memory_limit, allow_robot_mismatch=allow_robot_mismatch,
+                      extra_bytes_per_cell=extra_bytes_per_cell, keep_clearance=True)
+
+
+def _dual_grid(robot, scene, *, goal, start, crossover_deg, safe, margin, tolerance, memory_limit,
+               allow_robot_mismatch, extra_bytes_per_cell, keep_clearance) -> DualGrid:
+    """:func:`dual_grid`; without ``keep_clearance`` the grid's ``clearance`` is None in safe
+    mode too (:func:`plan` does not need the (2, F, C, H) array: 147 MB at 5 mm cells)."""
     crossover_deg, safe, margin, tolerance, memory_limit = check_planner_options(
         robot, scene, crossover_deg, safe, margin, tolerance, memory_limit, allow_robot_mismatch)
     t0 = time.perf_counter()
@@ -241,14 +250,15 @@ def dual_grid(robot: Scara, scene: Scene, *, goal=None, start=None, crossover_de
     problem = None
     if safe:
         # the masks' own arrays, edited in place (copies would be hundreds of MB at 5 mm cells)
-        free, edges, cross, clearance = safe_cell_arrays(robot, grid, ws.boxes, ik, band, margin=margin,
-                                                          tolerance=tolerance)
+        free, edges, cross, by_link = safe_cell_arrays(robot, grid, ws.boxes, ik, band, margin=margin,
+                                                        tolerance=tolerance, by_link=True)
         goal_cl = np.array([float(configuration_clearance(robot, ws.boxes, *q).clearance) for q in goal_q])
         goal_ok = goal_valid & (goal_cl >= thr)
-        clearance[s0] = start_cl
+        by_link[s0] = start_cl
         for k in (0, 1):
             if goal_ok[k]:
-                clearance[(k,) + g] = goal_cl[k]
+                by_link[(k,) + g] = goal_cl[k]
+        clearance = by_link.array() if keep_clearance else None
         if start_cl < thr:
             problem = (Unreached.START_BELOW_MARGIN, mm(start_cl))
     else:
@@ -256,7 +266,7 @@ def dual_grid(robot: Scara, scene: Scene, *, goal=None, start=None, crossover_de
             raise ValueError(start_collision_message(robot, ws))
         free = cell_masks(robot, ws, ik)
         cross = np.broadcast_to(band[..., None], free.shape[1:]).copy()
-        edges, clearance = None, None
+        edges, clearance, by_link = None, None, None
         goal_ok = goal_valid & np.array([bool(pose_free(robot, ws, *q)) for q in goal_q])
     seam = _seam_moves(ik, grid.shape)
     if seam is not None:
@@ -280,14 +290,15 @@ def dual_grid(robot: Scara, scene: Scene, *, goal=None, start=None, crossover_de
                  margin=float(margin), tolerance=float(tolerance), crossover_deg=float(crossover_deg))
     if safe and (problem is None or problem[0] is not Unreached.START_BELOW_MARGIN):
         # certified on a grid without edges (a DualGrid makes its arrays read-only), in place
-        _certify_around(robot, DualGrid(edges=None, **parts), edges, [s0] + [(k,) + g for k in (0, 1) if goal_ok[k]])
+        _certify_around(robot, DualGrid(edges=None, **parts), edges, [s0] + [(k,) + g for k in (0, 1) if goal_ok[k]],
+                        by_link)
     dg = DualGrid(edges=edges, **parts)
     t2 = time.perf_counter()
     object.__setattr__(dg, "timings", _checks.FrozenMap({"discretisation": t1 - t0, "masks": t2 - t1}))
     return dg
 
 
-def _certify_around(robot: Scara, dg: DualGrid, edges: np.ndarray, special) -> None:
+def _certify_around(robot: Scara, dg: DualGrid, edges: np.ndarray, special, clearance: CellClearance) -> None:
     """Safe mode: the moves into and out of the start and goal states, certified from their own
     configurations (the masks certified the cell centres', which the robot is not at), in place."""
     F, C, H = dg.grid.shape
@@ -305,8 +316,8 @@ def _certify_around(robot: Scara, dg: DualGrid, edges: np.ndarray, special) -> N
             continue
         targets = np.array(targets)
         ok = certify_segments(robot, dg.workspace.boxes, q_a, targets, margin=dg.margin, tolerance=dg.tolerance,
-                              clearance_from=dg.clearance[st],
-                              clearance_to=[dg.clearance[(k,) + n] for _, n in moves])
+                              clearance_from=clearance[st],
+                              clearance_to=[clearance[(k,) + n] for _, n in moves])
         ok &= np.abs(targets[:, 0] - q_a[0]) <= math.pi          # no move across the θ1 seam
         for (i, n), allowed in zip(moves, ok):
             edges[(k, i) + tuple(cell)] = bool(allowed)
@@ -424,7 +435,8 @@ class PlanResult(PathResult):
         at the same cell with different ``T``.
     values : ndarray (2, F, C, H) int32
         The two filled matrices in the paper's encoding (-1 obstacle, -2 start,
-        -3 goal where not reached, step counts elsewhere, 0 unreached).
+        -3 goal where not reached, step counts elsewhere, 0 unreached); written
+        over the fill's own distances (a view of its padded buffer, not a copy).
     free : ndarray (2, F, C, H) bool
         The states the collision rule allows.
     cross : ndarray (F, C, H) bool
@@ -496,8 +508,9 @@ def plan(robot: Scara, scene: Scene, *, goal=None, start=None, crossover_deg: fl
         start or goal outside the grid, an obstacle on the base, a bad argument
         (the message names it), or a grid over the memory limit.
     """
-    dg = dual_grid(robot, scene, goal=goal, start=start, crossover_deg=crossover_deg, safe=safe, margin=margin,
-                   tolerance=tolerance, memory_limit=memory_limit, allow_robot_mismatch=allow_robot_mismatch)
+    dg = _dual_grid(robot, scene, goal=goal, start=start, crossover_deg=crossover_deg, safe=safe, margin=margin,
+                    tolerance=tolerance, memory_limit=memory_limit, allow_robot_mismatch=allow_robot_mismatch,
+                    extra_bytes_per_cell=0.0, keep_clearance=False)
     ws = dg.workspace
     t2 = time.perf_counter()
     graph = dg.graph()
@@ -508,22 +521,21 @@ def plan(robot: Scara, scene: Scene, *, goal=None, start=None, crossover_deg: fl
         dist[dg.start_state] = 0
         reached_at, n_reached, n_expanded = None, 1, 0
     else:
-        lv = fill_levels(graph)
+        lv = fill_levels(graph, writeable=True)
         dist, reached_at, n_reached = lv.dist, lv.reached_at, lv.n_reached
         n_expanded = n_reached - (int(np.count_nonzero(lv.dist == lv.n_levels - 1)) if lv.n_levels > 1 else 0)
     t3 = time.perf_counter()
-    values = ws.matrices()
-    mark = dist > 0
-    values[mark] = dist[mark]
-    common = dict(values=values, free=dg.free, cross=dg.cross, workspace=ws, crossover_deg=dg.crossover_deg,
+    common = dict(free=dg.free, cross=dg.cross, workspace=ws, crossover_deg=dg.crossover_deg,
                   goal=tuple(ws.goal), safe=dg.safe, margin=dg.margin, tolerance=dg.tolerance, n_reached=n_reached,
                   n_expanded=n_expanded)
     if reached_at is None:
+        common["values"] = ws.matrices(over=dist)
         code, detail = dg.problem if dg.problem is not None else (Unreached.CUT_OFF, "")
         return PlanResult(reached=False, reason=unreached_reason(code, safe=dg.safe, margin=dg.margin, detail=detail),
                           reason_code=code, **empty_path(4), **common,
                           timings={**dg.timings, "fill": t3 - t2, "backtrack": 0.0, "verify": 0.0})
     states, joints = dg.path_joints(walk_back(graph, lv))
+    common["values"] = ws.matrices(over=dist)          # the levels are no longer needed: the matrices in place
     t4 = time.perf_counter()
     path = finish(robot, ws.boxes, as_waypoints(states), joints, states[:, 0] + 1, dg.tolerance, dg.safe, dg.margin)
     t5 = time.perf_counter()

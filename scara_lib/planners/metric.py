@@ -297,7 +297,7 @@ def _cut_off(fg) -> bool:
     The moves are their own reverses; an elbow change is one too, except that none leaves the start
     (so the goals' side never steps onto the start by one)."""
     free, steps, half = fg.allowed, fg.steps, fg.Pn
-    goals = np.flatnonzero(fg.goal)
+    goals = fg.goal_states
     if not goals.size:
         return True
     seen = [np.zeros(free.size, dtype=bool), np.zeros(free.size, dtype=bool)]

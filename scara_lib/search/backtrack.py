@@ -59,7 +59,7 @@ def walk_back(graph: StateGraph, levels: Levels) -> np.ndarray:
         raise ValueError("the goal was not reached: there is no path to walk back")
     fg, d = levels.flat, levels.flat_dist
     end_level = levels.reached_at
-    goals = np.flatnonzero(fg.goal & (d == end_level))
+    goals = fg.goal_states[d[fg.goal_states] == end_level]
     if fg.linked is None or fg.layers == 1:
         path = _greedy(fg, d, int(goals[0]))
     else:

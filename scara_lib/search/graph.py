@@ -34,13 +34,14 @@ Examples
 """
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
 
 from .. import _checks
 
-__all__ = ["StateGraph", "FlatGraph", "flat", "edge_array"]
+__all__ = ["StateGraph", "FlatGraph", "flat", "edge_array", "state_array"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -113,13 +114,14 @@ class FlatGraph:
 
     State ``s = k · Pn + p``: ``p`` the flat index of the cell in the grid padded
     by one cell on every side (``padded`` its shape, ``Pn`` its size), ``k`` the
-    layer.  ``steps`` (M,) are the moves as flat offsets; ``allowed`` (K·Pn,),
-    ``goal`` (K·Pn,) and ``linked`` (Pn,) the masks; ``open_moves`` (M, K·Pn) or
-    None: ``open_moves[j, s]`` the move ``j`` out of ``s`` is allowed.
+    layer.  ``steps`` (M,) are the moves as flat offsets; ``allowed`` (K·Pn,) and
+    ``linked`` (Pn,) the masks; ``goal_states`` (G,) the allowed goal states, sorted
+    (``goal``, the (K·Pn,) mask, is formed when first asked for); ``open_moves``
+    (M, K·Pn) or None: ``open_moves[j, s]`` the move ``j`` out of ``s`` is allowed.
     """
 
     allowed: np.ndarray
-    goal: np.ndarray
+    goal_states: np.ndarray
     steps: np.ndarray
     open_moves: np.ndarray | None
     linked: np.ndarray | None
@@ -130,6 +132,14 @@ class FlatGraph:
     @property
     def Pn(self) -> int:
         return int(np.prod(self.padded))
+
+    @functools.cached_property
+    def goal(self) -> np.ndarray:
+        """(K·Pn,) bool: the goal states as a mask (read-only)."""
+        g = np.zeros(self.allowed.size, dtype=bool)
+        g[self.goal_states] = True
+        g.setflags(write=False)
+        return g
 
     def unflat(self, states) -> np.ndarray:
         """Flat states (N,) back to ``(k, i_1, ..., i_n)`` rows (N, 1 + n) of the unpadded grid."""
@@ -172,26 +182,59 @@ def edge_array(K: int, M: int, shape: tuple) -> np.ndarray:
     return np.moveaxis(buf[inner], 0, 1)
 
 
+def state_array(K: int, shape: tuple) -> np.ndarray:
+    """An all-False ``free`` array (K, *shape) that :func:`flat` lays out without a copy.
+
+    A view of the padded (K, *padded) buffer that ``FlatGraph.allowed`` is a reshape
+    of, as :func:`edge_array` is for ``edges`` (19 MB at 5 mm cells).
+
+    Examples
+    --------
+    >>> f = state_array(2, (3, 4, 5))
+    >>> f.shape, bool(f.any())
+    ((2, 3, 4, 5), False)
+    """
+    buf, inner = _padded((int(K),), tuple(int(n) + 2 for n in shape))
+    return buf[inner]
+
+
+def _allowed_in_place(free: np.ndarray, K: int, padded: tuple) -> np.ndarray | None:
+    """``allowed`` (K·Pn,) as a read-only reshape of the buffer behind ``free``, if ``free``
+    is exactly the inner view :func:`state_array` makes and its padding is still all
+    False; else None (then :func:`flat` copies)."""
+    out = _buffer_of(free, (K,) + padded, 1)
+    return None if out is None else out.reshape(-1)
+
+
+def _buffer_of(view: np.ndarray, full: tuple, lead: int) -> np.ndarray | None:
+    """The C-contiguous buffer of shape ``full`` whose inner part (one cell cut off each
+    end of its last axes, after ``lead`` leading axes) is ``view`` (its first two axes
+    swapped when ``lead`` is 2), read-only, if its padding is all False; else None."""
+    base = view.base
+    if not (isinstance(base, np.ndarray) and base.dtype == bool and base.shape == full and base.flags.c_contiguous):
+        return None
+    inner = base[(slice(None),) * lead + tuple(slice(1, -1) for _ in full[lead:])]
+    if lead == 2:
+        inner = np.moveaxis(inner, 0, 1)
+    if inner.shape != view.shape or inner.strides != view.strides or inner.ctypes.data != view.ctypes.data:
+        return None
+    for d in range(lead, len(full)):            # the padding: the two end faces of each grid axis
+        face = [slice(None)] * base.ndim
+        for end in (0, -1):
+            face[d] = end
+            if base[tuple(face)].any():
+                return None
+    out = base.view()
+    out.setflags(write=False)
+    return out
+
+
 def _open_moves_in_place(edges: np.ndarray, M: int, K: int, padded: tuple) -> np.ndarray | None:
     """``open_moves`` (M, K·Pn) as a read-only reshape of the buffer behind ``edges``, if
     ``edges`` is exactly the inner view :func:`edge_array` makes and its padding is still
     all False; else None (then :func:`flat` copies)."""
-    base = edges.base
-    if not (isinstance(base, np.ndarray) and base.dtype == bool and base.shape == (M, K) + padded
-            and base.flags.c_contiguous):
-        return None
-    view = np.moveaxis(base[(slice(None), slice(None)) + tuple(slice(1, -1) for _ in padded)], 0, 1)
-    if view.shape != edges.shape or view.strides != edges.strides or view.ctypes.data != edges.ctypes.data:
-        return None
-    for d in range(len(padded)):                # the padding: the two end faces of each grid axis
-        face = [slice(None)] * base.ndim
-        for end in (0, -1):
-            face[2 + d] = end
-            if base[tuple(face)].any():
-                return None
-    out = base.reshape(M, -1).view()
-    out.setflags(write=False)
-    return out
+    out = _buffer_of(edges, (M, K) + padded, 2)
+    return None if out is None else out.reshape(M, -1)
 
 
 def flat(graph: StateGraph) -> FlatGraph:
@@ -200,10 +243,16 @@ def flat(graph: StateGraph) -> FlatGraph:
     padded = tuple(n + 2 for n in shape)
     strides = np.array([int(np.prod(padded[d + 1:])) for d in range(len(shape))], dtype=np.int64)
     steps = (graph.moves @ strides).astype(np.int64)
-    allowed, inner = _padded((K,), padded)
-    allowed[inner] = graph.free
-    goal, _ = _padded((K,), padded)
-    np.logical_and(graph.goals, graph.free, out=goal[inner])
+    allowed = _allowed_in_place(graph.free, K, padded)
+    if allowed is None:
+        allowed, inner = _padded((K,), padded)
+        allowed[inner] = graph.free
+        allowed = allowed.reshape(-1)
+    # the goal states themselves: a goal is one cell or a few, its (K·Pn,) mask would be 19 MB at 5 mm
+    goal_idx = np.unravel_index(np.flatnonzero(graph.goals), graph.goals.shape)   # 1-D nonzero: 5x faster
+    at = graph.free[goal_idx]
+    goal_states = np.ravel_multi_index(tuple(i[at] + (0 if d == 0 else 1) for d, i in enumerate(goal_idx)),
+                                       (K,) + padded).astype(np.int64)        # sorted, as the cells are
     open_moves = None
     if graph.edges is not None:
         # (K, M, *shape) -> (M, K, *padded) -> (M, K·Pn): row j is move j out of every state
@@ -221,5 +270,5 @@ def flat(graph: StateGraph) -> FlatGraph:
     Pn = int(np.prod(padded))
     k, *idx = graph.start
     start = int(k) * Pn + int(np.dot(np.add(idx, 1), strides))
-    return FlatGraph(allowed=allowed.reshape(-1), goal=goal.reshape(-1), steps=steps, open_moves=open_moves,
+    return FlatGraph(allowed=allowed, goal_states=goal_states, steps=steps, open_moves=open_moves,
                      linked=linked, start=start, padded=padded, layers=K)

@@ -44,7 +44,8 @@ class Levels:
     Attributes
     ----------
     dist : ndarray of int32, (K, *shape)
-        The level of every state, -1 where never reached (a read-only view).
+        The level of every state, -1 where never reached (a view, read-only
+        unless :func:`fill_levels` was asked otherwise).
     reached_at : int or None
         The level of the first goal state reached (None: the goal cannot be reached).
     n_levels : int
@@ -68,7 +69,8 @@ class Levels:
     frontiers: list | None = None
 
 
-def fill_levels(graph: StateGraph, *, keep_frontiers: bool = False, max_levels: int | None = None) -> Levels:
+def fill_levels(graph: StateGraph, *, keep_frontiers: bool = False, max_levels: int | None = None,
+                writeable: bool = False) -> Levels:
     """Number the states of ``graph`` level by level until a goal state is reached (module docstring).
 
     Parameters
@@ -78,6 +80,9 @@ def fill_levels(graph: StateGraph, *, keep_frontiers: bool = False, max_levels: 
         Keep each level's states (``Levels.frontiers``).
     max_levels : int, optional
         Stop after this many levels.
+    writeable : bool
+        Leave ``dist`` writeable (the caller owns it: :func:`~scara_lib.plan` turns
+        it into the paper's matrices once the path is walked back).
 
     Returns
     -------
@@ -85,9 +90,9 @@ def fill_levels(graph: StateGraph, *, keep_frontiers: bool = False, max_levels: 
     """
     fg = flat(graph)
     dist = np.full(fg.allowed.size, -1, dtype=np.int32)
-    levels, reached, _ = bfs(fg.allowed, fg.start, fg.goal, fg.steps, open_moves=fg.open_moves, linked=fg.linked,
+    levels, reached, _ = bfs(fg.allowed, fg.start, fg.goal_states, fg.steps, open_moves=fg.open_moves, linked=fg.linked,
                              max_levels=max_levels, dist=dist)
-    dist.setflags(write=False)
+    dist.setflags(write=writeable)
     return Levels(dist=fg.inner(dist), reached_at=len(levels) - 1 if reached else None, n_levels=len(levels),
                   n_reached=int(sum(len(v) for v in levels)), flat=fg, flat_dist=dist,
                   frontiers=levels if keep_frontiers else None)
@@ -103,8 +108,8 @@ def bfs(allowed: np.ndarray, start: int, goal: np.ndarray, steps: np.ndarray, *,
         States that may be entered; the padding border is False, so ``state + step``
         never wraps around a row.  Not modified.
     start : int
-    goal : ndarray of bool, (S,)
-        States at which the goal counts as reached.
+    goal : ndarray of bool, (S,), or of int, (G,)
+        States at which the goal counts as reached: a mask, or the states themselves.
     steps : ndarray of int, (M,)
         Flat offsets of the moves.
     open_moves : ndarray of bool, (M, S), optional
@@ -130,8 +135,9 @@ def bfs(allowed: np.ndarray, start: int, goal: np.ndarray, steps: np.ndarray, *,
         dist[start] = 0
     this_level = np.array([start], dtype=np.int64)
     levels = [this_level]
-    reached = bool(goal[start])
-    goal_states = np.flatnonzero(goal)
+    goal = np.asarray(goal)
+    goal_states = np.flatnonzero(goal) if goal.dtype == bool else goal.astype(np.int64).reshape(-1)
+    reached = bool(np.any(goal_states == start))
     goal_states = goal_states[allowed[goal_states]]      # a blocked goal is never reached
     if goal_states.size == 1:             # one goal state (the usual case): a lookup, not a gather (~30x)
         g = int(goal_states[0])
@@ -142,9 +148,7 @@ def bfs(allowed: np.ndarray, start: int, goal: np.ndarray, steps: np.ndarray, *,
         def goal_reached():
             return not unvisited[goal_states].all()
     move_column = np.asarray(steps, dtype=np.int64)[:, None]
-    if linked is not None:                # the band over both layers: no ``state % half`` in the loop
-        half = allowed.size // 2
-        linked = np.concatenate([linked, linked])
+    half = allowed.size // 2
     # region the level loop
     while not reached:
         if max_levels is not None and len(levels) > max_levels:
@@ -174,14 +178,17 @@ def bfs(allowed: np.ndarray, start: int, goal: np.ndarray, steps: np.ndarray, *,
 def with_partners(states: np.ndarray, linked: np.ndarray, unvisited: np.ndarray, half: int) -> np.ndarray:
     """``states`` (sorted, just marked visited) and, where ``linked``, their unvisited partners in the other layer.
 
-    ``linked`` (S,) is the band over both layers.  The partners found are marked visited too;
-    the result is sorted.  A partner is never one of ``states`` (those are visited already),
-    and two states have two different partners, so no de-duplication is needed: the two
-    sorted runs are merged (timsort's "stable").
+    ``linked`` (S / 2,) is the band of one layer (state ``p`` and ``p + half``).  The
+    partners found are marked visited too; the result is sorted.  A partner is never one
+    of ``states`` (those are visited already), and two states have two different
+    partners, so no de-duplication is needed: the two sorted runs are merged (timsort's
+    "stable").
     """
-    here = states[linked[states]]
-    k = np.searchsorted(here, half)                         # here[:k] in layer 1, here[k:] in layer 2
-    other = np.concatenate([here[k:] - half, here[:k] + half])      # sorted, as here is
+    k = np.searchsorted(states, half)                       # states[:k] in layer 1, states[k:] in layer 2
+    one, two = states[:k], states[k:]
+    # one layer's band, looked up per layer: no (S,) copy of it, no ``state % half``
+    one, two = one[linked[one]], two[linked[two - half]]
+    other = np.concatenate([two - half, one + half])        # sorted, as states is
     other = other[unvisited[other]]
     unvisited[other] = False
     return np.sort(np.concatenate([states, other]), kind="stable")

@@ -38,6 +38,7 @@ import subprocess
 import sys
 import tempfile
 import time
+import types
 from pathlib import Path
 
 import numpy as np
@@ -188,10 +189,11 @@ def c_flat_bfs(so, fg):
 
 
 def as_u8(fg):
-    """The FlatGraph with its masks as contiguous uint8 (a bool array's bytes, no copy where possible)."""
+    """The FlatGraph's masks as contiguous uint8 (a bool array's bytes, no copy where possible), with its
+    start and steps: what :func:`c_flat_bfs` reads (the goal mask formed once, here, not in the timed C run)."""
     conv = {name: (None if getattr(fg, name) is None else np.ascontiguousarray(getattr(fg, name)).view(np.uint8))
             for name in ("allowed", "goal", "open_moves", "linked")}
-    return dataclasses.replace(fg, **conv)
+    return types.SimpleNamespace(start=fg.start, steps=fg.steps, **conv)
 
 
 # ------------------------------------------------------------------------------------- timing
@@ -263,7 +265,7 @@ def bench_3d(so, repeat, fine):
 
             def kernel():
                 d = np.full(fg.allowed.size, -1, dtype=np.int32)
-                return bfs(fg.allowed, fg.start, fg.goal, fg.steps, open_moves=fg.open_moves, linked=fg.linked,
+                return bfs(fg.allowed, fg.start, fg.goal_states, fg.steps, open_moves=fg.open_moves, linked=fg.linked,
                            dist=d)
 
             (t_fill, t_bfs, t_c), _ = alternate([lambda: plan_fill(dg), kernel, lambda: c_flat_bfs(so, fg8)], repeat)
