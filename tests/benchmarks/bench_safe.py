@@ -9,7 +9,9 @@ alternate, so a burst of load on a shared machine hits both):
    scene ``fig08_environment`` at 2 cm, 1 cm and 5 mm cells (frame offsets
    recomputed, as ``bench_planner.py`` does), with the **default memory limit**
    (a plan over it is refused, and the row says so): the median wall-clock time
-   with its range, the median CPU time, their ratio, and the tracemalloc peak
+   with its range, the ratio of the median CPU times (user + system) and of the
+   user times alone (system time is the kernel's: page faults on fresh memory, which
+   on a host short of huge pages can add 0.1-0.2 s to a 5 mm run), and the tracemalloc peak
    of one more run of each.  Targets: safe at most 2x paper at every size; safe
    at 5 mm in < 300 MB and <= 2 s.
 2. ``plan_metric(robot, scene, safe=True)`` (A*, 26 neighbours, Euclidean costs)
@@ -22,6 +24,7 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import resource
 import statistics
 import time
 import tracemalloc
@@ -31,13 +34,14 @@ from scara_lib.data import DATA_DIR
 
 
 def timed(fn, repeat):
-    """(wall-clock seconds of each run, CPU seconds of each run, the last result)."""
+    """(wall-clock seconds of each run, (user, system) CPU seconds of each run, the last result)."""
     wall, cpu, out = [], [], None
     for _ in range(repeat):
-        t, c = time.perf_counter(), time.process_time()
+        t, c = time.perf_counter(), resource.getrusage(resource.RUSAGE_SELF)
         out = fn()
         wall.append(time.perf_counter() - t)
-        cpu.append(time.process_time() - c)
+        e = resource.getrusage(resource.RUSAGE_SELF)
+        cpu.append((e.ru_utime - c.ru_utime, e.ru_stime - c.ru_stime))
     return wall, cpu, out
 
 
@@ -62,7 +66,7 @@ def safe_vs_paper(repeat: int, fine: bool) -> list[bool]:
     robot, scene = load_robot("cobra600"), load_scene("fig08_environment")
     plan(robot, dataclasses.replace(scene, cell_size=0.04, c1=None, c2=None), safe=True)   # lambdify once
     print("1. safe mode against the paper's (Cobra 600, fig08_environment, default memory limit)")
-    print(f"{'cells':>6} {'runs':>4} {'paper wall':>26} {'safe wall':>26} {'ratio':>6} {'CPU ratio':>9} "
+    print(f"{'cells':>6} {'runs':>4} {'paper wall':>26} {'safe wall':>26} {'ratio':>6} {'CPU ratio':>9} {'user':>6} "
           f"{'paper MB':>9} {'safe MB':>8}  target")
     results = []
     for cs in (0.02, 0.01) + ((0.005,) if fine else ()):
@@ -83,10 +87,11 @@ def safe_vs_paper(repeat: int, fine: bool) -> list[bool]:
             sw += w
             sc_ += c
         ratio = statistics.median(sw) / statistics.median(pw)
-        cpu_ratio = statistics.median(sc_) / statistics.median(pc)
+        cpu_ratio = statistics.median(u + y for u, y in sc_) / statistics.median(u + y for u, y in pc)
+        user_ratio = statistics.median(u for u, _ in sc_) / statistics.median(u for u, _ in pc)
         mp, ms = peak_mb(lambda: plan(robot, sc)), peak_mb(lambda: plan(robot, sc, safe=True))
         ok = ratio <= 2.0
-        line = (f"{cs * 100:5.1f}cm {n:4d} {spread(pw):>26} {spread(sw):>26} {ratio:5.2f}x {cpu_ratio:8.2f}x "
+        line = (f"{cs * 100:5.1f}cm {n:4d} {spread(pw):>26} {spread(sw):>26} {ratio:5.2f}x {cpu_ratio:8.2f}x {user_ratio:5.2f}x "
                 f"{mp:9.1f} {ms:8.1f}  <= 2x {verdict(ok)}")
         if cs == 0.005:
             t5 = statistics.median(sw)
