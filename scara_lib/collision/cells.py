@@ -66,6 +66,7 @@ from .. import _checks
 from ..data import BoxArrays
 from ..grid import ColumnIK, JointGrid, Workspace, WorkspaceGrid
 from ..kinematics import Elbow, IKReason, Scara, as_robot
+from ..search.graph import state_array
 from .clearance import (arm_clearance, configuration_clearance, moving_link_segments, quill_span, rect_distance,
                         segment_box_distance)
 
@@ -211,7 +212,8 @@ def cell_masks(robot: Scara, ws: Workspace, ik: ColumnIK) -> np.ndarray:
     grid = ws.grid
     F, C, H = grid.shape
     col_ok = ik.reason == IKReason.OK                                            # (2, F, C)
-    free = col_ok[..., None] & ik.d_ok[None, None, None, :] & ~ws.obstacle_cells[None]
+    free = state_array(2, (F, C, H))                  # laid out for the fill: no copy there
+    np.logical_and(col_ok[..., None] & ik.d_ok[None, None, None, :], ~ws.obstacle_cells[None], out=free)
     # links 1 and 2: horizontal capsules, one configuration per column and elbow
     t1, t2 = np.where(col_ok, ik.theta1, 0.0), np.where(col_ok, ik.theta2, 0.0)
     arm_ok = arm_clearance(robot, ws.cell_boxes, t1, t2) >= -TOUCH
