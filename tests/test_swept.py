@@ -207,6 +207,43 @@ def test_the_clearance_by_link_is_the_clearance_array(case):
     assert other.tobytes() == masks.clearance.tobytes()       # only that state changed
 
 
+@pytest.mark.parametrize("seed", range(6))
+def test_the_masks_are_decided_layer_by_layer_on_the_stroke(seed):
+    """safe_cell_arrays computes the quill and the moves only on the layers between the first
+    and the last that d can reach (elsewhere no state is free).  With the stroke cut down to a
+    random set of layers (gaps inside, none at the ends), every state, horizontal move and elbow
+    change of a layer kept is the full stroke's, bit for bit, a vertical move is where both its
+    layers are kept, and everything at the other layers is False (clearance -inf)."""
+    import dataclasses
+    from scara_lib.collision.swept import safe_cell_arrays
+    robot, scene = random_scene(["cobra600", "paper_scara"][seed % 2], 60 + seed, 0.03, n_boxes=CROWDED)
+    grid = discretize(robot, scene).grid
+    ik = column_ik(robot, grid)
+    band = crossover_mask(np.where(np.isnan(ik.theta2[0]), 0.0, ik.theta2[0]), BAND) & (ik.reason == IKReason.OK).all(0)
+    rng = np.random.default_rng(seed)
+    stroke = np.flatnonzero(ik.d_ok)
+    keep = ik.d_ok.copy()
+    keep[stroke[0]] = keep[stroke[-1]] = keep[stroke[len(stroke) // 2]] = False   # both ends and a gap
+    extra = rng.random(keep.shape) < 0.25
+    if (keep & ~extra).sum() >= 2:
+        keep &= ~extra
+    assert keep.sum() >= 2 and (ik.d_ok & ~keep).sum() >= 3
+    cut = dataclasses.replace(ik, d_ok=keep)
+    full = safe_cell_arrays(robot, grid, scene.obstacles, ik, band, margin=0.002, tolerance=TOL)
+    part = safe_cell_arrays(robot, grid, scene.obstacles, cut, band, margin=0.002, tolerance=TOL)
+    lay = keep[None, None, None, :]
+    np.testing.assert_array_equal(part[0], full[0] & lay)
+    both = np.zeros((2, 6) + grid.shape, bool)
+    both[:, :4] = lay[:, None]                                 # horizontal moves: their own layer
+    up, down = MOVES.tolist().index([0, 0, 1]), MOVES.tolist().index([0, 0, -1])
+    both[:, up, ..., :-1] = keep[:-1] & keep[1:]
+    both[:, down, ..., 1:] = keep[1:] & keep[:-1]
+    np.testing.assert_array_equal(part[1], full[1] & both)
+    np.testing.assert_array_equal(part[2], full[2] & keep)
+    assert part[3].tobytes() == np.where(lay, full[3], -np.inf).tobytes()
+    assert part[0].any() and (full[0] & ~lay).any()           # the cut removes free states, not all
+
+
 def test_safe_node_masks_are_verify_motions():
     robot, scene = random_scene("paper_scara", 53, 0.13, n_boxes=CROWDED)
     jg = JointGrid.for_robot(robot, (math.radians(20), math.radians(20), 0.1))

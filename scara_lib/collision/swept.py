@@ -206,36 +206,47 @@ def safe_cell_masks(robot: Scara, grid: WorkspaceGrid, boxes, ik: ColumnIK, band
 class CellClearance:
     """The clearance of the dual grid's states kept by link: ``min(arm[k, f, c], quill[f, c, h])``.
 
-    Links 1-2 depend on the column only (``arm`` (2, F, C)), the quill on the cell
-    (``quill`` (F, C, H)); the (2, F, C, H) array they make (147 MB at 5 mm cells)
-    is formed only by :meth:`array`.  A state may be given its own value
-    (``cl[k, f, c, h] = v``: the start's and the goal's configurations).
+    Links 1-2 depend on the column only (``arm`` (2, F, C)), the quill on the cell;
+    it is kept for the layers ``h0 <= h < h0 + quill.shape[-1]`` of the ``H`` (the
+    stroke's: the quill is ``-inf`` at every other layer, where d is outside its
+    limits).  The (2, F, C, H) array they make (147 MB at 5 mm cells) is formed only
+    by :meth:`array`.  A state may be given its own value (``cl[k, f, c, h] = v``: the
+    start's and the goal's configurations).
 
     Examples
     --------
-    >>> cl = CellClearance(np.array([[[0.1]], [[0.3]]]), np.array([[[0.2, 0.05]]]))
-    >>> float(cl[1, 0, 0, 0]), float(cl[0, 0, 0, 1])
-    (0.2, 0.05)
-    >>> cl[1, 0, 0, 0] = 0.25
+    >>> cl = CellClearance(np.array([[[0.1]], [[0.3]]]), np.array([[[0.2, 0.05]]]), h0=1, H=3)
+    >>> float(cl[1, 0, 0, 1]), float(cl[0, 0, 0, 2]), float(cl[1, 0, 0, 0])
+    (0.2, 0.05, -inf)
+    >>> cl[1, 0, 0, 1] = 0.25
     >>> cl.array()[:, 0, 0].tolist()
-    [[0.1, 0.05], [0.25, 0.05]]
+    [[-inf, 0.1, 0.05], [-inf, 0.25, 0.05]]
     """
 
-    def __init__(self, arm: np.ndarray, quill: np.ndarray):
+    def __init__(self, arm: np.ndarray, quill: np.ndarray, *, h0: int = 0, H: int | None = None):
         self.arm, self.quill, self._own = arm, quill, {}
+        self.h0, self.H = int(h0), int(quill.shape[-1] if H is None else H)
+
+    def _quill_at(self, f, c, h):
+        inside = self.h0 <= h < self.h0 + self.quill.shape[-1]
+        return self.quill[f, c, h - self.h0] if inside else -np.inf
 
     def __getitem__(self, state) -> np.float64:
         k, f, c, h = (int(v) for v in state)
+        if not 0 <= h < self.H:
+            raise IndexError(f"layer {h} is outside the {self.H} layers")
         if (k, f, c, h) in self._own:
             return self._own[(k, f, c, h)]
-        return np.minimum(self.arm[k, f, c], self.quill[f, c, h])
+        return np.minimum(self.arm[k, f, c], self._quill_at(f, c, h))
 
     def __setitem__(self, state, value) -> None:
         self._own[tuple(int(v) for v in state)] = np.float64(value)
 
     def array(self) -> np.ndarray:
         """The (2, F, C, H) array of every state's clearance (a new, writeable array)."""
-        out = np.minimum(self.arm[..., None], self.quill[None])
+        quill = np.full(self.arm.shape[1:] + (self.H,), -np.inf)
+        quill[..., self.h0:self.h0 + self.quill.shape[-1]] = self.quill
+        out = np.minimum(self.arm[..., None], quill[None])
         for state, value in self._own.items():
             out[state] = value
         return out
@@ -257,31 +268,41 @@ def safe_cell_arrays(robot: Scara, grid: WorkspaceGrid, boxes, ik: ColumnIK, ban
     q_lo, q_hi, r_q = quill_span(robot)
     col_ok = ik.reason == IKReason.OK                                                  # (2, F, C)
     t1, t2 = np.where(col_ok, ik.theta1, 0.0), np.where(col_ok, ik.theta2, 0.0)
+    # only the layers of the stroke can hold a free state (elsewhere d is outside its limits:
+    # the quill's clearance is -inf there), so the quill and every move are computed on the
+    # slab of layers h0 <= h < h1 that holds them (a third of the grid's at 5 mm cells); the
+    # rest of free, edges and swing stays False
+    stroke = np.flatnonzero(ik.d_ok)
+    h0, h1 = (int(stroke[0]), int(stroke[-1]) + 1) if stroke.size else (0, H)
+    z_s = z_h[h0:h1]
+    Hs = h1 - h0
     # -- cells: the clearance of each configuration (exact below thr + 3 cm)
     arm = np.where(col_ok, arm_clearance(robot, B, t1, t2, thr), -np.inf)           # (2, F, C)
     X, Y = np.meshgrid(x_c, y_f)                                                       # (F, C)
     dxy = rect_distance(X, Y, B.lo, B.hi)                                             # (F, C, B)
-    quill = vertical_clearance(dxy[:, :, None, :], gap_z(z_h + q_lo, z_h + q_hi, B.lo, B.hi)[None, None], r_q)
+    quill = vertical_clearance(dxy[:, :, None, :], gap_z(z_s + q_lo, z_s + q_hi, B.lo, B.hi)[None, None], r_q)
     # the axis meets a box: its exact (negative) value.  Only where the axis is over a box's
     # footprint (dxy = 0) can it be; the columns first, so the layers of the others are not scanned
     f_col, c_col = np.nonzero((dxy == 0).any(axis=-1))
     i_col, h_in = np.nonzero(quill[f_col, c_col] <= -r_q)
     f_in, c_in = f_col[i_col], c_col[i_col]
     if f_in.size:
-        quill[f_in, c_in, h_in] = _quill_inside(X[f_in, c_in], Y[f_in, c_in], z_h[h_in] + q_lo, z_h[h_in] + q_hi,
+        quill[f_in, c_in, h_in] = _quill_inside(X[f_in, c_in], Y[f_in, c_in], z_s[h_in] + q_lo, z_s[h_in] + q_hi,
                                                 B) - r_q
-    for h0, h1 in _runs(~ik.d_ok):                                                     # (F, C, H)
-        quill[:, :, h0:h1] = -np.inf                    # slices: a boolean index is 5x slower here
+    for a, b in _runs(~ik.d_ok[h0:h1]):                                                # (F, C, Hs)
+        quill[:, :, a:b] = -np.inf                      # slices: a boolean index is 5x slower here
+    slab = (slice(h0, h1),)
     # min(arm, quill) >= thr, without the (2, F, C, H) float array; laid out for the fill
     free = state_array(2, (F, C, H))
-    np.logical_and((arm >= thr)[..., None], (quill >= thr)[None], out=free)           # (2, F, C, H)
+    np.logical_and((arm >= thr)[..., None], (quill >= thr)[None], out=free[..., h0:h1])   # (2, F, C, Hs)
     edges = edge_array(2, 6, (F, C, H))               # laid out for the fill: no copy there
     # -- horizontal moves: along f (axis 0) and c (axis 1), elbow by elbow.  certify_motions'
     # first test (both ends at least delta / 2 above the threshold: no sample between them is
     # below it) decides almost every move (at 5 mm cells, all but 2 %); it is taken here, layer
     # by layer, in blocks of rows that stay in the cache, and written straight into ``edges``.
     # Only the column pairs it leaves open go to _planar_moves, with just the layers left open:
-    # its verdict on a layer does not depend on the other layers it is given.
+    # its verdict on a layer does not depend on the other layers it is given.  (The blocks and
+    # the batches of pairs are sized by H, not Hs: the same pairs go together as on the whole grid.)
     R1, R2 = max_point_speed(robot)
     pairs = max(1, (1 << 18) // max(1, H))
     for axis in (0, 1):
@@ -291,7 +312,7 @@ def safe_cell_arrays(robot: Scara, grid: WorkspaceGrid, boxes, ik: ColumnIK, ban
         # the same arithmetic as _planar_moves' and certify_motions', so the same verdicts
         half = (np.abs(t1[b] - t1[a]) * R1 + np.abs(t2[b] - t2[a]) * R2) / 2            # (2, F', C')
         arm_fast = np.minimum(arm[a], arm[b]) - half >= thr                             # (2, F', C')
-        out = edges[(slice(None), move_index(axis, +1)) + a[1:]]                        # (2, F', C', H), a view
+        out = edges[(slice(None), move_index(axis, +1)) + a[1:] + slab]                 # (2, F', C', Hs), a view
         slow = []                                                                       # (k, f, c, layers left)
         step = max(1, _BLOCK // max(1, Cp * H))
         for f0 in range(0, Fp, step):
@@ -300,9 +321,9 @@ def safe_cell_arrays(robot: Scara, grid: WorkspaceGrid, boxes, ik: ColumnIK, ban
                 ia, ib = (slice(f0, f1), slice(None)), (slice(f0 + 1, f1 + 1), slice(None))
             else:
                 ia, ib = (slice(f0, f1), slice(0, C - 1)), (slice(f0, f1), slice(1, C))
-            q_pair = np.minimum(quill[ia], quill[ib])                                   # (rows, C', H)
+            q_pair = np.minimum(quill[ia], quill[ib])                                   # (rows, C', Hs)
             for k in (0, 1):
-                need = free[k][ia] & free[k][ib]
+                need = free[k][ia + slab] & free[k][ib + slab]
                 o = out[k, f0:f1]
                 np.greater_equal(q_pair - half[k, f0:f1, :, None], thr, out=o)
                 o &= need
@@ -318,19 +339,19 @@ def safe_cell_arrays(robot: Scara, grid: WorkspaceGrid, boxes, ik: ColumnIK, ban
                 fb, cb = (ff + 1, cc) if axis == 0 else (ff, cc + 1)
                 qa = np.stack([t1[kk, ff, cc], t2[kk, ff, cc]], axis=-1)
                 qb = np.stack([t1[kk, fb, cb], t2[kk, fb, cb]], axis=-1)
-                out[kk, ff, cc] |= _planar_moves(robot, B, qa, qb, z_h, np.minimum(arm[kk, ff, cc], arm[kk, fb, cb]),
+                out[kk, ff, cc] |= _planar_moves(robot, B, qa, qb, z_s, np.minimum(arm[kk, ff, cc], arm[kk, fb, cb]),
                                                  np.minimum(quill[ff, cc], quill[fb, cb]), LEFT[s:s + pairs], thr,
                                                  tolerance)
         # one motion serves both directions of the move
-        edges[(slice(None), move_index(axis, -1)) + b[1:]] = out
+        edges[(slice(None), move_index(axis, -1)) + b[1:] + slab] = out
     # -- vertical moves: only the quill slides (links 1-2 keep their clearance, the cells'),
     # so a move's verdict does not depend on the elbow: decided once for both matrices
-    need = [free[k, :, :, :-1] & free[k, :, :, 1:] for k in (0, 1)]
-    ok = _vertical_moves(robot, B, X.reshape(-1), Y.reshape(-1), z_h, quill.reshape(F * C, H),
-                         (need[0] | need[1]).reshape(F * C, H - 1), thr, tolerance).reshape(F, C, H - 1)
+    need = [free[k, :, :, h0:h1 - 1] & free[k, :, :, h0 + 1:h1] for k in (0, 1)]
+    ok = _vertical_moves(robot, B, X.reshape(-1), Y.reshape(-1), z_s, quill.reshape(F * C, Hs),
+                         (need[0] | need[1]).reshape(F * C, max(0, Hs - 1)), thr, tolerance).reshape(F, C, -1)
     for k in (0, 1):
-        np.logical_and(ok, need[k], out=edges[k, move_index(2, +1), :, :, :-1])
-        edges[k, move_index(2, -1), :, :, 1:] = edges[k, move_index(2, +1), :, :, :-1]
+        np.logical_and(ok, need[k], out=edges[k, move_index(2, +1), :, :, h0:h1 - 1])
+        edges[k, move_index(2, -1), :, :, h0 + 1:h1] = edges[k, move_index(2, +1), :, :, h0:h1 - 1]
     del need, ok
     # -- elbow changes: the swing through θ2 = 0 at the columns of the band
     swing = np.zeros((F, C, H), dtype=bool)
@@ -338,9 +359,10 @@ def safe_cell_arrays(robot: Scara, grid: WorkspaceGrid, boxes, ik: ColumnIK, ban
     if ff.size:
         qa = np.stack([t1[0, ff, cc], t2[0, ff, cc]], axis=-1)
         qb = np.stack([t1[1, ff, cc], t2[1, ff, cc]], axis=-1)
-        swing[ff, cc] = _planar_moves(robot, B, qa, qb, z_h, np.minimum(arm[0, ff, cc], arm[1, ff, cc]),
-                                      quill[ff, cc], free[0, ff, cc] & free[1, ff, cc], thr, tolerance)
-    cl = CellClearance(arm, quill)
+        swing[ff, cc, h0:h1] = _planar_moves(robot, B, qa, qb, z_s, np.minimum(arm[0, ff, cc], arm[1, ff, cc]),
+                                             quill[ff, cc], free[0, ff, cc, h0:h1] & free[1, ff, cc, h0:h1], thr,
+                                             tolerance)
+    cl = CellClearance(arm, quill, h0=h0, H=H)
     return free, edges, swing, (cl if by_link else cl.array())
 
 
