@@ -281,7 +281,7 @@ def bench_3d(so, repeat, fine):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=7)
-    ap.add_argument("--no-fine", action="store_true", help="skip the 5 mm rows (they need ~2.5 GB)")
+    ap.add_argument("--no-fine", action="store_true", help="skip the 5 mm rows (they need ~1 GB)")
     args = ap.parse_args(argv)
     with tempfile.TemporaryDirectory() as tmp:
         so = compile_bfs(Path(tmp))

@@ -128,7 +128,7 @@ def safe_astar(repeat: int) -> list[bool]:
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=7, help="timed runs per row (3 at most at 5 mm)")
-    ap.add_argument("--no-fine", action="store_true", help="skip the 5 mm row (about 1 GB and a few seconds)")
+    ap.add_argument("--no-fine", action="store_true", help="skip the 5 mm row (about 0.6 GB and a few seconds)")
     ap.add_argument("--no-astar", action="store_true", help="skip the safe A* rows")
     args = ap.parse_args(argv)
     results = safe_vs_paper(args.repeat, not args.no_fine)
