@@ -1,9 +1,10 @@
 """The fast fill (``scara_lib.search.bfs`` and ``flat``) against the code it replaced, kept here as the oracle.
 
-The level loop was made faster (issue 23): the band over both layers instead of ``state % half``,
-one boolean compress for "unvisited and open", ``take`` for the open moves, a scalar test for a
-single goal state, the partners of the band merged without a second de-duplication, and
-``flat`` filling each padded array once.  None of that may change an output: every level (its
+The level loop was made faster and smaller (issue 23): the band looked up layer by layer
+instead of ``state % half``, one boolean compress for "unvisited and open", ``take`` for the open
+moves, a scalar test for a single goal state, the goal kept as its states, the partners of the
+band merged without a second de-duplication, and ``flat`` filling each padded array once (or
+using the buffers of ``edge_array`` and ``state_array``).  None of that may change an output: every level (its
 states and their order), the distances, ``reached`` and ``stopped`` must be those of the old
 code below (copied verbatim from the version before the change), on seeded random graphs of
 every kind the course fills (one layer or two linked ones, with and without edges, no goal,
