@@ -6,6 +6,7 @@ adds the browser fixtures.
 """
 import os
 import shutil
+import sys
 import tempfile
 
 import pytest
@@ -83,6 +84,23 @@ def pytest_collection_modifyitems(config, items):
     browser = [i for i, it in enumerate(rest) if it.nodeid.startswith("tests/browser/")]
     at = browser[-1] + 1 if browser else 0
     items[:] = rest[:at] + waiting + rest[at:]
+
+
+def _close_all_figures():
+    plt = sys.modules.get("matplotlib.pyplot")       # not imported here: a test that draws nothing pays nothing
+    if plt is not None:
+        plt.close("all")
+
+
+@pytest.fixture(autouse=True)
+def _no_figure_left_open():
+    """Every test starts with no pyplot figure open and leaves none.  Several tests assert that a
+    widget closed its figures (``plt.get_fignums() == []``); with pytest-xdist any test may run
+    before them in the same worker, and a figure it left open failed them (seen once in a fresh
+    clone: test_widget_cspace after a test that draws without closing)."""
+    _close_all_figures()
+    yield
+    _close_all_figures()
 
 
 @pytest.fixture(scope="session", params=ROBOTS)
