@@ -95,9 +95,10 @@ def _close_all_figures():
 @pytest.fixture(autouse=True)
 def _no_figure_left_open():
     """Every test starts with no pyplot figure open and leaves none.  Several tests assert that a
-    widget closed its figures (``plt.get_fignums() == []``); with pytest-xdist any test may run
+    widget closed its figures (``plt.get_fignums() == []``); with pytest-xdist any item may run
     before them in the same worker, and a figure it left open failed them (seen once in a fresh
-    clone: test_widget_cspace after a test that draws without closing)."""
+    clone: test_widget_cspace after the doctest of ``draw_manipulability``, which did not close
+    its figure, and doctests are outside this folder's fixtures)."""
     _close_all_figures()
     yield
     _close_all_figures()

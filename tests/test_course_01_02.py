@@ -30,12 +30,6 @@ NB02 = NOTEBOOKS / "02_robot_footprint_flood_fill.ipynb"
 DEPARTURES = "(../README.md#departures-from-the-paper)"
 
 
-@pytest.fixture(autouse=True)
-def _close_figures():
-    yield
-    plt.close("all")
-
-
 def _cells(path):
     return json.loads(path.read_text())["cells"]
 

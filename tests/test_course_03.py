@@ -36,12 +36,6 @@ def nb():
     return nbformat.read(PATH, as_version=4)
 
 
-@pytest.fixture(autouse=True)
-def _close_figures():
-    yield
-    plt.close("all")
-
-
 def _markdown(nb):
     return [c for c in nb.cells if c.cell_type == "markdown"]
 

@@ -28,12 +28,6 @@ from scara_lib.widgets import cell_widget, planner_text, planner_widget  # noqa:
 LINE = ("iterations = {n}, path length = {len:.3f} m, elbow switches = {s}, planning time = ")
 
 
-@pytest.fixture(autouse=True)
-def _close_figures():
-    yield
-    plt.close("all")
-
-
 def _artists(a):
     return len(a) > 0 and all(isinstance(x, Artist) for x in a)
 

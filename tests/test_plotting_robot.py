@@ -25,12 +25,6 @@ def scene(fig08_scene):
     return fig08_scene
 
 
-@pytest.fixture(autouse=True)
-def _close_figures():
-    yield
-    plt.close("all")
-
-
 def _all_artists(artists):
     return len(artists) > 0 and all(isinstance(a, Artist) for a in artists)
 

@@ -21,12 +21,6 @@ from scara_lib.widgets.cspace import cspace_widget  # noqa: E402
 NAME = "fig15_elbow_change"
 
 
-@pytest.fixture(autouse=True)
-def _close_figures():
-    yield
-    plt.close("all")
-
-
 @pytest.fixture(scope="module")
 def fig15_scene():
     scene = load_scene(NAME)

@@ -17,12 +17,6 @@ from scara_lib.widgets import footprint_explorer  # noqa: E402
 from scara_lib.worlds import FOOTPRINTS, load_world, place_robot  # noqa: E402
 
 
-@pytest.fixture(autouse=True)
-def _close_figures():
-    yield
-    plt.close("all")
-
-
 def _parts(w):
     (world_dd, fp_dd), (ref_dd, k_sl) = (box.children for box in w.children[:2])
     return world_dd, fp_dd, ref_dd, k_sl, w.children[2]

@@ -147,6 +147,8 @@ def draw_manipulability(robot, paths, *, ax=None, labels=None, styles=None, samp
     >>> (line,) = draw_manipulability(robot, [timed])
     >>> bool(line.get_ydata().min() < 0.01)     # θ2 passes 0: the stretched arm
     True
+    >>> import matplotlib.pyplot as plt
+    >>> plt.close(line.figure)
     """
     samples = _checks.integer(samples, "samples", positive=True)
     ax = axes_2d(ax, figsize=(7.5, 3.2))

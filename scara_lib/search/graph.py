@@ -198,43 +198,27 @@ def state_array(K: int, shape: tuple) -> np.ndarray:
     return buf[inner]
 
 
-def _allowed_in_place(free: np.ndarray, K: int, padded: tuple) -> np.ndarray | None:
-    """``allowed`` (K·Pn,) as a read-only reshape of the buffer behind ``free``, if ``free``
-    is exactly the inner view :func:`state_array` makes and its padding is still all
-    False; else None (then :func:`flat` copies)."""
-    out = _buffer_of(free, (K,) + padded, 1)
-    return None if out is None else out.reshape(-1)
+def _laid_out(a: np.ndarray, lead: tuple, padded: tuple) -> np.ndarray:
+    """``a`` (*lead, *shape) in the searches' layout: (*lead, *padded) with False padding,
+    reshaped to (*lead[:-1], lead[-1]·Pn).
 
-
-def _buffer_of(view: np.ndarray, full: tuple, lead: int) -> np.ndarray | None:
-    """The C-contiguous buffer of shape ``full`` whose inner part (one cell cut off each
-    end of its last axes, after ``lead`` leading axes) is ``view`` (its first two axes
-    swapped when ``lead`` is 2), read-only, if its padding is all False; else None."""
-    base = view.base
-    if not (isinstance(base, np.ndarray) and base.dtype == bool and base.shape == full and base.flags.c_contiguous):
-        return None
-    inner = base[(slice(None),) * lead + tuple(slice(1, -1) for _ in full[lead:])]
-    if lead == 2:
-        inner = np.moveaxis(inner, 0, 1)
-    if inner.shape != view.shape or inner.strides != view.strides or inner.ctypes.data != view.ctypes.data:
-        return None
-    for d in range(lead, len(full)):            # the padding: the two end faces of each grid axis
-        face = [slice(None)] * base.ndim
-        for end in (0, -1):
-            face[d] = end
-            if base[tuple(face)].any():
-                return None
-    out = base.view()
-    out.setflags(write=False)
-    return out
-
-
-def _open_moves_in_place(edges: np.ndarray, M: int, K: int, padded: tuple) -> np.ndarray | None:
-    """``open_moves`` (M, K·Pn) as a read-only reshape of the buffer behind ``edges``, if
-    ``edges`` is exactly the inner view :func:`edge_array` makes and its padding is still
-    all False; else None (then :func:`flat` copies)."""
-    out = _buffer_of(edges, (M, K) + padded, 2)
-    return None if out is None else out.reshape(M, -1)
+    When ``a`` is exactly the inner view of such a buffer (:func:`state_array`,
+    :func:`edge_array`) and the padding is still all False, the buffer itself is
+    returned, read-only; else a padded copy."""
+    full = lead + padded
+    base = a.base
+    out = None
+    if isinstance(base, np.ndarray) and base.dtype == bool and base.shape == full and base.flags.c_contiguous:
+        inner = base[(slice(None),) * len(lead) + tuple(slice(1, -1) for _ in padded)]
+        if inner.shape == a.shape and inner.strides == a.strides and inner.ctypes.data == a.ctypes.data:
+            faces = [(slice(None),) * d + (end,) for d in range(len(lead), len(full)) for end in (0, -1)]
+            if not any(base[f].any() for f in faces):      # the padding: both end faces of each grid axis
+                out = base.view()
+                out.setflags(write=False)
+    if out is None:
+        out, inner = _padded(lead, padded)
+        out[inner] = a
+    return out.reshape(lead[:-1] + (-1,))
 
 
 def flat(graph: StateGraph) -> FlatGraph:
@@ -243,11 +227,7 @@ def flat(graph: StateGraph) -> FlatGraph:
     padded = tuple(n + 2 for n in shape)
     strides = np.array([int(np.prod(padded[d + 1:])) for d in range(len(shape))], dtype=np.int64)
     steps = (graph.moves @ strides).astype(np.int64)
-    allowed = _allowed_in_place(graph.free, K, padded)
-    if allowed is None:
-        allowed, inner = _padded((K,), padded)
-        allowed[inner] = graph.free
-        allowed = allowed.reshape(-1)
+    allowed = _laid_out(graph.free, (K,), padded)
     # the goal states themselves: a goal is one cell or a few, its (K·Pn,) mask would be 19 MB at 5 mm
     goal_idx = np.unravel_index(np.flatnonzero(graph.goals), graph.goals.shape)   # 1-D nonzero: 5x faster
     at = graph.free[goal_idx]
@@ -256,11 +236,7 @@ def flat(graph: StateGraph) -> FlatGraph:
     open_moves = None
     if graph.edges is not None:
         # (K, M, *shape) -> (M, K, *padded) -> (M, K·Pn): row j is move j out of every state
-        open_moves = _open_moves_in_place(graph.edges, len(steps), K, padded)
-        if open_moves is None:
-            open_moves, inner_m = _padded((len(steps), K), padded)
-            open_moves[inner_m] = np.moveaxis(graph.edges, 1, 0)
-            open_moves = open_moves.reshape(len(steps), -1)
+        open_moves = _laid_out(np.moveaxis(graph.edges, 1, 0), (len(steps), K), padded)
     linked = None
     if graph.linked is not None:
         linked, inner_l = _padded((), padded)

@@ -32,7 +32,7 @@ as skipped).  The load average of the machine is recorded before and after: on a
 shared machine the wall-clock time counts the waits for a CPU, the CPU time does not.
 The table is printed and written as JSON with the machine and the date, for
 notebook 07 to plot (``data/benchmarks/scaling.json``); re-run this script on
-your machine to refresh it (about 10 minutes on a quiet machine, several times
+your machine to refresh it (2.5 minutes on the quiet 2-core machine that wrote it, several times
 longer on a loaded one: tracing a pure-Python heap search with tracemalloc is
 slow).  With ``--merge`` only the planners and sizes asked for are measured and
 written into the existing file (the rest is kept).
