@@ -245,6 +245,45 @@ def test_blocks(monkeypatch):
     _same(fast(robot, scene, *q), general(robot, scene, *q))
 
 
+@pytest.mark.parametrize("name", SCENES)
+def test_a_few_configurations_one_by_one_are_the_columns_bits(name, monkeypatch):
+    """Up to ``_FEW`` configurations go one by one through the Python kernels from numpy's
+    end points: bitwise the column path and the general path, overlaps, the quill's axis
+    inside a box and ties included; a batch with a configuration the kernels do not assume
+    (a link static along an axis, a joint not finite) keeps the column path, whose
+    per-block choices the general path shares."""
+    scene = load_scene(name)
+    robot = load_robot(scene.robot)
+    q = np.concatenate([_random_q(robot, 90, 21, beyond=0.5), _penetrating_q(robot, scene, 30, 22)], axis=1)
+    q = q[:, :C._FEW]
+    taken, few, real = [], C._FEW, C._clearance_few
+
+    def spy(*args):
+        out = real(*args)
+        taken.append(out is not None)
+        return out
+
+    monkeypatch.setattr(C, "_clearance_few", spy)
+    for n in (2, 7, q.shape[1]):             # (one configuration takes the math path)
+        qn = q[:, :n]
+        a = fast(robot, scene, *qn)
+        _same(a, general(robot, scene, *qn))
+        monkeypatch.setattr(C, "_FEW", 0)
+        _same(a, fast(robot, scene, *qn))                  # the column path
+        monkeypatch.setattr(C, "_FEW", few)
+    assert taken == [True, True, True] and q.shape[1] > 7
+    b = general(robot, scene, *q)
+    assert np.any(b.clearance < 0) and np.any(b.clearance > 0)
+    # configurations the kernels do not assume: the column path, the general path's bits
+    for i, j, v in ((0, 3, 0.0), (1, 4, -q[0, 4]), (2, 5, 1e17), (0, 6, np.nan), (2, 2, np.inf)):
+        qb = q.copy()
+        qb[i, j] = v
+        taken.clear()
+        with np.errstate(invalid="ignore"):
+            _same(fast(robot, scene, *qb), general(robot, scene, *qb))
+        assert taken == [False]
+
+
 # ---------------------------------------------------------------- robots off the structure
 def test_a_robot_whose_links_are_not_horizontal_takes_the_general_path(monkeypatch):
     cobra = load_robot("cobra600")

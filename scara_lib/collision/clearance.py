@@ -85,6 +85,12 @@ MOVING_LINKS = ("link1", "link2", "link3")
 #: and keeps them cache-friendly
 _BLOCK = 1 << 14
 
+#: up to this many configurations, :func:`configuration_clearance` computes them
+#: one by one in Python floats (about 5 µs each with four boxes) rather than in
+#: columns, whose numpy calls cost about 1 ms a call below a few hundred
+#: configurations (the motion certificates ask for a few tens at a time)
+_FEW = 128
+
 
 # ---------------------------------------------------------------- distances
 def point_box_distance(p, lo, hi) -> np.ndarray:
@@ -451,9 +457,11 @@ def configuration_clearance(robot: Scara, boxes, theta1, theta2, d) -> Configura
     in Python floats (no numpy overhead; the end points from the same sympy
     expressions lambdified with ``math``, which gives numpy's values wherever
     numpy's sin and cos are the C library's), many column by column in blocks
-    of ``_BLOCK`` configurations, the general path's blocks.  A robot whose
-    link capsules do not fit this structure (:func:`_fast_structure`) takes
-    the general path.
+    of ``_BLOCK`` configurations, the general path's blocks; up to ``_FEW``
+    configurations one by one in Python floats again, from the end points numpy
+    evaluated (the column path's bits, without its per-call numpy overhead).
+    A robot whose link capsules do not fit this structure
+    (:func:`_fast_structure`) takes the general path.
 
     Examples
     --------
@@ -496,7 +504,7 @@ def configuration_clearance(robot: Scara, boxes, theta1, theta2, d) -> Configura
             return ConfigurationClearance(np.full(shape, c), np.full(shape, j, dtype=np.intp),
                                           np.full(shape, k, dtype=np.intp))
         return _configuration_clearance_general(robot, B, theta1, theta2, d)
-    return _clearance_many(st, B, th, shape)
+    return _clearance_many(st, B, th, shape, table)
 
 
 def _configuration_clearance_general(robot: Scara, boxes, theta1, theta2, d) -> ConfigurationClearance:
@@ -824,7 +832,12 @@ def _clearance_one(st: _Structure, table: list, t1: float, t2: float, d: float):
     """
     if not table:
         return math.inf, 0, -1
-    v = st.math_fn(t1, t2, d)
+    return _clearance_of_ends(st, table, st.math_fn(t1, t2, d))
+
+
+def _clearance_of_ends(st: _Structure, table: list, v) -> tuple:
+    """:func:`_clearance_one` from the 18 end-point coordinates ``v`` (the order of
+    :func:`_endpoints_function`), whichever function evaluated them."""
     ra, rb, rq = radii = st.radii
     ax0, ay0, ax1, ay1 = v[0], v[1], v[3], v[4]
     bx0, by0, bx1, by1 = v[6], v[7], v[9], v[10]
@@ -986,12 +999,34 @@ def _gap(a_lo, a_hi, lo, hi):
     return np.maximum(np.maximum(lo - a_hi, a_lo - hi), 0.0)
 
 
-def _clearance_many(st: _Structure, B: BoxArrays, th, shape) -> ConfigurationClearance:
+def _clearance_few(st: _Structure, table: list, flat, cols):
+    """``(clearance, link, box)`` lists of a few configurations, one by one in Python
+    floats (:func:`_clearance_of_ends`) from the end points numpy evaluated
+    (``cols``, the 18 (n,) columns): the bits of the column kernels below, at a
+    fraction of their numpy overhead.  None when a configuration is not one the
+    fast kernels assume (a joint not finite, a link 1 or 2 static along x or y, a
+    quill of no length): the general kernel then decides its moving axes over a
+    whole block, not per configuration, so those take the column path.
+    """
+    t1, t2, d = (f.tolist() for f in flat)
+    if not all(map(math.isfinite, t1 + t2 + d)):
+        return None
+    ends = list(zip(*(v.tolist() for v in cols)))
+    for v in ends:
+        if not (v[3] - v[0] != 0 and v[4] - v[1] != 0 and v[9] - v[6] != 0 and v[10] - v[7] != 0
+                and v[17] - v[14] != 0):
+            return None
+    return tuple(zip(*(_clearance_of_ends(st, table, v) for v in ends)))
+
+
+def _clearance_many(st: _Structure, B: BoxArrays, th, shape, table=None) -> ConfigurationClearance:
     """Many configurations (``th``: the broadcast joint arrays of shape ``shape``),
     block by block like the general path (:func:`min_clearance_over_boxes`), whose
     blocks decide which axes its kernel treats as moving: a block where a link
     does not move as the fast kernels assume (an axis static for every
-    configuration of it, non-finite joints) takes the general kernel for that link."""
+    configuration of it, non-finite joints) takes the general kernel for that link.
+    With the box ``table`` (:func:`_box_table`), up to ``_FEW`` configurations the
+    fast kernels assume are computed one by one (:func:`_clearance_few`)."""
     n = int(np.prod(shape))
     nb = len(B.lo)
     if nb == 0:
@@ -1000,11 +1035,21 @@ def _clearance_many(st: _Structure, B: BoxArrays, th, shape) -> ConfigurationCle
     values = st.numpy_fn(*th)
     cols = [np.broadcast_to(np.asarray(v, dtype=float), shape).reshape(-1) for v in values]
     flat = [t.reshape(-1) for t in th]
+    if 0 < n <= _FEW and table is not None:
+        few = _clearance_few(st, table, flat, cols)
+        if few is not None:
+            return ConfigurationClearance(*(np.array(a, dtype=t).reshape(shape)
+                                            for a, t in zip(few, (float, np.intp, np.intp))))
     radii = st.radii
     best = np.empty(n)
     link = np.empty(n, dtype=np.intp)
     box = np.empty(n, dtype=np.intp)
     lo_l, hi_l = B.lo.tolist(), B.hi.tolist()
+    # links 1 and 2: the excess² of their constant z against each box's heights, the
+    # kernel's static part (as numbers, and as a column for the bounds)
+    link_static_l = [[e * e for e in (z - min(max(z, lo[2]), hi[2]) for lo, hi in zip(lo_l, hi_l))]
+                     for z in st.z]
+    link_static = [np.array(v) for v in link_static_l]
     for s in range(0, n, _BLOCK):
         blk = slice(s, s + _BLOCK)
         c = [v[blk] for v in cols]
@@ -1025,7 +1070,9 @@ def _clearance_many(st: _Structure, B: BoxArrays, th, shape) -> ConfigurationCle
                 cj, kj = min_clearance_over_boxes(p0, p1, radii[j], B)
                 per_link[j] = (kj, cj)
                 ub = np.fmin(ub, cj)
-        keys = {}
+        # the (link, box) pairs, box by box and in each the quill before links 1 and 2
+        order = ([2] if fast[2] else []) + [j for j in (0, 1) if fast[j]]
+        pairs = [(j, k) for k in range(nb) for j in order]
         if fast[0] or fast[1]:
             # the links' end points (x, y), and their bounding boxes
             ends = {j: (c[6 * j], c[6 * j + 1], c[6 * j + 3], c[6 * j + 4]) for j in (0, 1) if fast[j]}
@@ -1040,23 +1087,25 @@ def _clearance_many(st: _Structure, B: BoxArrays, th, shape) -> ConfigurationCle
         if fast[2]:
             qx, qy, qz0, qz1 = c[12], c[13], c[14], c[17]
             q_zlo, q_zhi = np.minimum(qz0, qz1), np.maximum(qz0, qz1)
-        statics = {}
-        for k in range(nb):
-            (lx, ly, lz), (hx, hy, hz) = lo_l[k], hi_l[k]
+            quill_static = np.empty((nb, m))          # the kernel's static part, exactly
+        # the lower bound of each pair's clearance (its key), for a chunk of boxes at a
+        # time: (boxes, m) arrays of at most about _BLOCK values, as (m,) ones were
+        keys = np.empty((nb, len(order), m))
+        per = max(1, _BLOCK // m)
+        for k0 in range(0, nb, per):
+            ks = slice(k0, k0 + per)
+            (lx, ly, lz), (hx, hy, hz) = (B.lo[ks, i, None] for i in range(3)), (B.hi[ks, i, None] for i in range(3))
             if fast[2]:
                 ex, ey = _gap(qx, qx, lx, hx), _gap(qy, qy, ly, hy)
-                sq = ex * ex + ey * ey            # the kernel's static part, exactly
+                sq = ex * ex + ey * ey
                 gz = _gap(q_zlo, q_zhi, lz, hz)
                 lb = np.sqrt(sq + gz * gz)
-                keys[2, k] = np.where(lb > _SLACK, lb - radii[2] - _SLACK, -np.inf)
-                statics[2, k] = sq
+                keys[ks, order.index(2)] = np.where(lb > _SLACK, lb - radii[2] - _SLACK, -np.inf)
+                quill_static[ks] = sq
             for j in (0, 1):
                 if not fast[j]:
                     continue
-                z = st.z[j]
-                ez = z - min(max(z, lz), hz)
-                ez2 = ez * ez
-                statics[j, k] = ez2
+                ez2 = link_static[j][ks, None]
                 # the horizontal distance is at least the gap along x, y (the bounding
                 # boxes) and along the line's normal (separating axes); when all are 0
                 # the segment crosses the footprint and the distance is the vertical gap
@@ -1068,18 +1117,19 @@ def _clearance_many(st: _Structure, B: BoxArrays, th, shape) -> ConfigurationCle
                 gn = _gap(np.minimum(ax, bx) + np.minimum(ay, by), np.maximum(ax, bx) + np.maximum(ay, by),
                           off, off)
                 lb = np.sqrt(np.maximum(g2, gn * gn) + ez2)
-                keys[j, k] = np.where(lb > _SLACK, lb - radii[j] - _SLACK, -np.inf)
-        sd = {j: np.full((m, nb), np.inf) for j in range(3) if fast[j]}
+                keys[ks, order.index(j)] = np.where(lb > _SLACK, lb - radii[j] - _SLACK, -np.inf)
+        keys = keys.reshape(len(pairs), m)
+        sd = {j: np.full((m, nb), np.inf) for j in order}
 
         def exact(j, k, idx):
             """The general kernel's signed distance of pair (j, k) at rows ``idx`` (None: all)."""
             (lx, ly, lz), (hx, hy, hz) = lo_l[k], hi_l[k]
             sel = slice(None) if idx is None else idx
             if j == 2:
-                d2 = _d2_vert_np(c[14][sel], u[2][2][sel], lz, hz, statics[2, k][sel])
+                d2 = _d2_vert_np(c[14][sel], u[2][2][sel], lz, hz, quill_static[k][sel])
             else:
                 d2 = _d2_flat_np(c[6 * j][sel], c[6 * j + 1][sel], u[j][0][sel], u[j][1][sel],
-                                 lx, hx, ly, hy, statics[j, k])
+                                 lx, hx, ly, hy, link_static_l[j][k])
             dk = np.sqrt(d2)
             hit = dk == 0
             if np.any(hit):                 # the axis meets the box: the general inside depth
@@ -1090,21 +1140,23 @@ def _clearance_many(st: _Structure, B: BoxArrays, th, shape) -> ConfigurationCle
             sd[j][sel, k] = dk
             return dk
 
-        pairs = list(keys)
         if pairs:
             # first the pair of the smallest lower bound of each configuration: its
             # clearance bounds the minimum from above, much closer than ``ub``
-            first = np.argmin(np.stack([keys[p] for p in pairs]), axis=0)
-            for i, (j, k) in enumerate(pairs):
+            first = np.argmin(keys, axis=0)
+            for i in np.flatnonzero(np.bincount(first, minlength=len(pairs))).tolist():
+                j, k = pairs[i]
                 idx = np.flatnonzero(first == i)
-                if idx.size:
-                    ub[idx] = np.fmin(ub[idx], exact(j, k, idx) - radii[j])
+                ub[idx] = np.fmin(ub[idx], exact(j, k, idx) - radii[j])
             # then every other pair that may reach it
-            for i, (j, k) in enumerate(pairs):
-                idx = np.flatnonzero((keys[j, k] <= ub) & (first != i))
+            may = keys <= ub
+            may[first, np.arange(m)] = False
+            for i in np.flatnonzero(may.any(axis=1)).tolist():
+                j, k = pairs[i]
+                idx = np.flatnonzero(may[i])
                 if idx.size > m // 2:       # most of them: all rows, no gathering (exact everywhere)
                     exact(j, k, None)
-                elif idx.size:
+                else:
                     exact(j, k, idx)
         for j in sd:
             kj = np.argmin(sd[j], axis=1)          # the first box of the smallest

@@ -154,6 +154,7 @@ class _BlockMoves:
     def __init__(self, robot, dg: DualGrid, moves, fg):
         self.robot, self.dg, self.moves, self.fg = robot, dg, np.asarray(moves), fg
         self.blocks = {}
+        self.rows = {}                   # the same verdicts as bytes, one row of M per cell: cheap to index
         self.checked = 0
         self.Pn, (_, self.Cp, self.Hp) = fg.Pn, fg.padded        # plain integers, read once (Pn is a property)
         self.reverse = np.array([int(np.flatnonzero((self.moves == -v).all(axis=1))[0]) for v in self.moves])
@@ -166,10 +167,14 @@ class _BlockMoves:
         f, c, h = f - 1, c - 1, h - 1
         b = self.BLOCK
         key = (k, f // b, c // b, h // b)
-        if key not in self.blocks:
-            self.blocks[key] = self._block(*key)
-        v = self.blocks[key][f % b, c % b, h % b]
-        return [bool(v[j]) for j in move_ids]
+        rows = self.rows.get(key)
+        if rows is None:
+            out = self.blocks[key] = self._block(*key)
+            M = out.shape[-1]
+            buf = out.tobytes()
+            rows = self.rows[key] = [buf[i:i + M] for i in range(0, len(buf), M)]
+        v = rows[((f % b) * b + c % b) * b + h % b]
+        return [v[j] == 1 for j in move_ids]
 
     def _block(self, k, bf, bc, bh):
         """Verdicts (BLOCK, BLOCK, BLOCK, M) of every move out of the block's free states

@@ -110,11 +110,14 @@ def heap_search(fg: FlatGraph, *, costs, switch_cost: float = 0.0, heuristic=Non
             goal_state = s
             break
         gs = g[s]
-        cand = [(s + off, gs + c, j) for j, off, c in offs
-                if free[s + off] and not closed[s + off] and (opened is None or opened[j][s])]
+        # (the loop runs once per expanded state: one sum per move, the open test only with open moves)
+        if opened is None:
+            cand = [(n, gs + c, j) for j, off, c in offs if free[n := s + off] and not closed[n]]
+        else:
+            cand = [(n, gs + c, j) for j, off, c in offs if free[n := s + off] and not closed[n] and opened[j][s]]
         if allowed is not None and cand:
-            ok = allowed(s, [j for _, _, j in cand])
-            cand = [c for c, yes in zip(cand, ok) if yes]
+            ok = allowed(s, [t[2] for t in cand])
+            cand = [t for t, yes in zip(cand, ok) if yes]
         # the elbow change: the same cell in the other layer (never out of the start itself)
         if link is not None and s != s0 and link[s % half]:
             n = s - half if s >= half else s + half
