@@ -158,6 +158,9 @@ class _BlockMoves:
         self.checked = 0
         self.Pn, (_, self.Cp, self.Hp) = fg.Pn, fg.padded        # plain integers, read once (Pn is a property)
         self.reverse = np.array([int(np.flatnonzero((self.moves == -v).all(axis=1))[0]) for v in self.moves])
+        b = self.BLOCK
+        self.in_block = np.argwhere(np.ones((b, b, b), bool))                      # (b³, 3) the cells of a block
+        self.move_lin = self.moves @ np.array([b * b, b, 1])                        # a move's change of cell number
 
     def __call__(self, s, move_ids):
         # the flat state's (k, f, c, h) in plain integers: fg.unflat costs 40 µs a call here
@@ -183,7 +186,7 @@ class _BlockMoves:
         shape = np.array(dg.grid.shape)
         out = np.zeros((b, b, b, len(moves)), dtype=bool)
         lo = np.array([bf, bc, bh]) * b
-        cells = lo + np.argwhere(np.ones((b, b, b), bool))
+        cells = lo + self.in_block
         cells = cells[(cells < shape).all(axis=1)]
         cells = cells[dg.free[(k,) + tuple(cells.T)]]                               # (P, 3)
         if not len(cells):
@@ -191,15 +194,16 @@ class _BlockMoves:
         at = cells - lo
         if dg.edges is not None:                         # the face moves: the masks' (safe mode, the seam)
             out[..., :6][tuple(at.T)] = dg.edges[(k, slice(0, 6)) + tuple(cells.T)]               # (P, 6)
-        n = cells[:, None, :] + moves[None]                                           # (P, M, 3)
-        ask = (n >= 0).all(axis=-1) & (n < shape).all(axis=-1)
-        ask[ask] = dg.free[(k,) + tuple(n[ask].T)]
+        # the moves into free states, looked up in the flat graph (its padding is never free, so a
+        # move off the grid needs no bounds test): (P, M)
+        flat_cells = k * self.Pn + ((cells[:, 0] + 1) * self.Cp + cells[:, 1] + 1) * self.Hp + cells[:, 2] + 1
+        ask = self.fg.allowed[flat_cells[:, None] + self.fg.steps[None]]
         if dg.edges is not None:
             ask[:, :6] = False
         r, j = np.nonzero(ask)
         if not r.size:
             return out
-        tgt = n[r, j]
+        tgt = cells[r] + moves[j]
         tb = tgt // b
         inside = (tb == (bf, bc, bh)).all(axis=1)
         verdict = np.zeros(len(r), dtype=bool)
@@ -214,9 +218,7 @@ class _BlockMoves:
                 verdict[sel] = other[tuple((tgt[sel] % b).T) + (self.reverse[j[sel]],)]
                 reused[sel] = True
         # inside the block: the move from the lower cell number; its reverse is copied below
-        lin = (at[r] * (b * b, b, 1)).sum(axis=1)
-        lin_t = ((tgt - lo) * (b * b, b, 1)).sum(axis=1)
-        copied = inside & (lin_t < lin)
+        copied = inside & (self.move_lin[j] < 0)         # the target's cell number below the source's
         todo = ~reused & ~copied
         kk = np.full((int(todo.sum()), 1), k)
         verdict[todo], checked = _move_verdicts(self.robot, dg, np.hstack([kk, cells[r[todo]]]),
