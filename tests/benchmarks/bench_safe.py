@@ -1,6 +1,6 @@
 """Safe mode against the paper's mode, and the safe A* (a script, not a test): targets 1 and 4 of issue 23.
 
-    python tests/benchmarks/bench_safe.py [--repeat 7] [--no-fine] [--no-astar]
+    python tests/benchmarks/bench_safe.py [--repeat 7] [--no-fine] [--no-astar] [--no-hugepages]
 
 Prints, each comparison measured in this one process (paper and safe runs
 alternate, so a burst of load on a shared machine hits both):
@@ -19,8 +19,21 @@ alternate, so a burst of load on a shared machine hits both):
    on every scene.
 
 Each target is printed with its value and PASS / FAIL.
+
+``--no-hugepages`` runs the same measurements with numpy's transparent-huge-page
+advice off (``NUMPY_MADVISE_HUGEPAGE=0``, numpy's own switch, set before numpy is
+imported): a diagnosis of the system time, not a setting of the library's.  On a
+kernel whose THP defrag is ``madvise``, numpy's advice on every array of 4 MB or
+more lets a page fault wait for memory compaction, and these waits land mostly
+on the larger of the two modes.
 """
 from __future__ import annotations
+
+import os
+import sys
+
+if __name__ == "__main__" and "--no-hugepages" in sys.argv[1:]:
+    os.environ["NUMPY_MADVISE_HUGEPAGE"] = "0"          # read once, when numpy is imported
 
 import argparse
 import dataclasses
@@ -31,6 +44,18 @@ import tracemalloc
 
 from scara_lib import load_robot, load_scene, plan, plan_metric
 from scara_lib.data import DATA_DIR
+
+
+def _thp() -> str:
+    """The kernel's transparent-huge-page modes (enabled, defrag), as the bracketed words of sysfs."""
+    out = []
+    for name in ("enabled", "defrag"):
+        try:
+            text = open(f"/sys/kernel/mm/transparent_hugepage/{name}").read()
+            out.append(f"{name} {text[text.index('[') + 1:text.index(']')]}")
+        except (OSError, ValueError):
+            out.append(f"{name} unknown")
+    return ", ".join(out)
 
 
 def timed(fn, repeat):
@@ -130,7 +155,13 @@ def main(argv=None) -> int:
     ap.add_argument("--repeat", type=int, default=7, help="timed runs per row (3 at most at 5 mm)")
     ap.add_argument("--no-fine", action="store_true", help="skip the 5 mm row (about 0.6 GB and a few seconds)")
     ap.add_argument("--no-astar", action="store_true", help="skip the safe A* rows")
+    ap.add_argument("--no-hugepages", action="store_true",
+                    help="numpy's huge-page advice off (NUMPY_MADVISE_HUGEPAGE=0): a diagnosis of the system time")
     args = ap.parse_args(argv)
+    if args.no_hugepages and os.environ.get("NUMPY_MADVISE_HUGEPAGE") != "0":
+        ap.error("--no-hugepages works when the script is run, not imported (numpy reads the switch on import)")
+    print(f"numpy's huge-page advice: {'off' if os.environ.get('NUMPY_MADVISE_HUGEPAGE') == '0' else 'on'}; "
+          f"THP {_thp()}")
     results = safe_vs_paper(args.repeat, not args.no_fine)
     if not args.no_astar:
         results += safe_astar(max(1, min(args.repeat, 3)))
