@@ -249,7 +249,7 @@ def test_blocks(monkeypatch):
 def test_a_few_configurations_one_by_one_are_the_columns_bits(name, monkeypatch):
     """Up to ``_FEW`` configurations go one by one through the Python kernels from numpy's
     end points: bitwise the column path and the general path, overlaps, the quill's axis
-    inside a box and ties included; a batch with a configuration the kernels do not assume
+    inside a box and exact ties included; a batch with a configuration the kernels do not assume
     (a link static along an axis, a joint not finite) keeps the column path, whose
     per-block choices the general path shares."""
     scene = load_scene(name)
@@ -274,6 +274,11 @@ def test_a_few_configurations_one_by_one_are_the_columns_bits(name, monkeypatch)
     assert taken == [True, True, True] and q.shape[1] > 7
     b = general(robot, scene, *q)
     assert np.any(b.clearance < 0) and np.any(b.clearance > 0)
+    # exact ties: the first box twice (its copy is never the one reported)
+    boxes = list(scene.obstacles) + list(scene.obstacles[:1])
+    a = fast(robot, boxes, *q)
+    _same(a, general(robot, boxes, *q))
+    assert taken[-1] and np.any(a.box == 0) and not np.any(a.box == len(boxes) - 1)
     # configurations the kernels do not assume: the column path, the general path's bits
     for i, j, v in ((0, 3, 0.0), (1, 4, -q[0, 4]), (2, 5, 1e17), (0, 6, np.nan), (2, 2, np.inf)):
         qb = q.copy()
