@@ -577,7 +577,7 @@ class Workspace(_checks.ArrayEq):
         else:
             m = over
             if m.shape != (2,) + self.obstacle_cells.shape or m.dtype != np.int32:
-                raise ValueError(f"over must be an int32 array of shape {(2,) + self.obstacle_cells.shape}, "
+                raise _checks.InputError(f"over must be an int32 array of shape {(2,) + self.obstacle_cells.shape}, "
                                  f"got {m.dtype} {m.shape}")
             np.maximum(m, 0, out=m)                     # not reached (-1) and the start (0): 0, the levels kept
             for k in (0, 1):
