@@ -11,8 +11,8 @@ alternate, so a burst of load on a shared machine hits both):
    (a plan over it is refused, and the row says so): the median wall-clock time
    with its range, the ratio of the median CPU times (user + system) and of the
    user times alone (system time is the kernel's: page faults on fresh memory, which
-   on a host short of huge pages can add 0.1-0.2 s to a 5 mm run), and the tracemalloc peak
-   of one more run of each.  Targets: safe at most 2x paper at every size; safe
+   on the issue's host add 0.1-0.4 s to a safe 5 mm run: see below), and the
+   tracemalloc peak of one more run of each.  Targets: safe at most 2x paper at every size; safe
    at 5 mm in < 300 MB and <= 2 s.
 2. ``plan_metric(robot, scene, safe=True)`` (A*, 26 neighbours, Euclidean costs)
    on every bundled scene at 2 cm cells: median time and range.  Target: <= 1 s
@@ -20,12 +20,22 @@ alternate, so a burst of load on a shared machine hits both):
 
 Each target is printed with its value and PASS / FAIL.
 
+Below the first table the script prints the median system time of each mode at
+each size and the machine's counters over each row's timed runs (the whole
+machine's, so another process's count too): huge pages faulted in and compaction
+stalls (``/proc/vmstat``) and, in a virtual machine that hands freed memory back
+to its host, the MiB reported (``page_reporting``).  numpy advises huge pages on
+every array of 4 MB or more, so where the kernel's THP mode is ``madvise`` a first
+touch of such an array faults in 2 MB pages.  On the shared host of issue 23 (a
+Firecracker virtual machine) no compaction stall was ever counted: the system
+time is the faults themselves, and one costs there from 0.2 ms to 5 ms (a 76 MB
+``np.full``: 0.2 s the first time in a process, 8 ms after, 40 ms in 4 KB pages),
+most likely the virtual machine's price for memory its host has to back again.
+Safe mode, the larger of the two, pays most of it.
+
 ``--no-hugepages`` runs the same measurements with numpy's transparent-huge-page
 advice off (``NUMPY_MADVISE_HUGEPAGE=0``, numpy's own switch, set before numpy is
-imported): a diagnosis of the system time, not a setting of the library's.  On a
-kernel whose THP defrag is ``madvise``, numpy's advice on every array of 4 MB or
-more lets a page fault wait for memory compaction, and these waits land mostly
-on the larger of the two modes.
+imported): a diagnosis of the system time, not a setting of the library's.
 """
 from __future__ import annotations
 
@@ -58,15 +68,43 @@ def _thp() -> str:
     return ", ".join(out)
 
 
-def timed(fn, repeat):
-    """(wall-clock seconds of each run, (user, system) CPU seconds of each run, the last result)."""
+_VMSTAT = ("thp_fault_alloc", "compact_stall")
+_REPORTED = "/sys/module/page_reporting/parameters/reported_kib"
+
+
+def _vmstat() -> dict | None:
+    """The machine's counts of huge pages faulted in, of compaction stalls and (in a virtual
+    machine that reports free memory to its host) of the KiB reported (None off Linux)."""
+    try:
+        with open("/proc/vmstat") as f:
+            rows = dict(line.split()[:2] for line in f if line.split()[0] in _VMSTAT)
+        out = {k: int(rows[k]) for k in _VMSTAT}
+    except (OSError, KeyError, ValueError):
+        return None
+    try:
+        with open(_REPORTED) as f:
+            out["reported_kib"] = int(f.read())
+    except (OSError, ValueError):
+        pass
+    return out
+
+
+def timed(fn, repeat, vm=None):
+    """(wall-clock seconds of each run, (user, system) CPU seconds of each run, the last result).
+
+    With a dict ``vm``, the /proc/vmstat counters' increase during the runs is added to it."""
     wall, cpu, out = [], [], None
     for _ in range(repeat):
+        v0 = _vmstat() if vm is not None else None
         t, c = time.perf_counter(), resource.getrusage(resource.RUSAGE_SELF)
         out = fn()
         wall.append(time.perf_counter() - t)
         e = resource.getrusage(resource.RUSAGE_SELF)
         cpu.append((e.ru_utime - c.ru_utime, e.ru_stime - c.ru_stime))
+        v1 = _vmstat() if v0 is not None else None
+        if v1 is not None:
+            for k in v1.keys() & v0.keys():
+                vm[k] = vm.get(k, 0) + v1[k] - v0[k]
     return wall, cpu, out
 
 
@@ -93,7 +131,7 @@ def safe_vs_paper(repeat: int, fine: bool) -> list[bool]:
     print("1. safe mode against the paper's (Cobra 600, fig08_environment, default memory limit)")
     print(f"{'cells':>6} {'runs':>4} {'paper wall':>26} {'safe wall':>26} {'ratio':>6} {'CPU ratio':>9} {'user':>6} "
           f"{'paper MB':>9} {'safe MB':>8}  target")
-    results = []
+    results, system = [], []
     for cs in (0.02, 0.01) + ((0.005,) if fine else ()):
         sc = dataclasses.replace(scene, cell_size=cs, c1=None, c2=None)
         n = repeat if cs >= 0.01 else max(1, min(repeat, 3))
@@ -103,14 +141,15 @@ def safe_vs_paper(repeat: int, fine: bool) -> list[bool]:
             print(f"{cs * 100:5.1f}cm  safe mode refused: {exc}  FAIL")
             results.append(False)
             continue
-        pw, pc, sw, sc_ = [], [], [], []
+        pw, pc, sw, sc_, pv, sv = [], [], [], [], {}, {}
         for _ in range(n):                                               # alternate: the same load on both
-            w, c, _ = timed(lambda: plan(robot, sc), 1)
+            w, c, _ = timed(lambda: plan(robot, sc), 1, pv)
             pw += w
             pc += c
-            w, c, res = timed(lambda: plan(robot, sc, safe=True), 1)
+            w, c, res = timed(lambda: plan(robot, sc, safe=True), 1, sv)
             sw += w
             sc_ += c
+        system.append((cs, statistics.median(y for _, y in pc), statistics.median(y for _, y in sc_), pv, sv))
         ratio = statistics.median(sw) / statistics.median(pw)
         cpu_ratio = statistics.median(u + y for u, y in sc_) / statistics.median(u + y for u, y in pc)
         user_ratio = statistics.median(u for u, _ in sc_) / statistics.median(u for u, _ in pc)
@@ -125,6 +164,15 @@ def safe_vs_paper(repeat: int, fine: bool) -> list[bool]:
             results += [ok_mem, ok_time]
         results.append(ok)
         print(line + ("" if res.reached else "  (goal not reached!)"))
+    print("system time (medians), and the machine's counters over each row's timed runs (/proc/vmstat):")
+    for cs, p_sys, s_sys, pv, sv in system:
+        line = f"{cs * 100:5.1f}cm  system paper {p_sys:.3f} s, safe {s_sys:.3f} s"
+        if pv and sv:
+            line += (f";  huge pages faulted in: paper {pv['thp_fault_alloc']}, safe {sv['thp_fault_alloc']}; "
+                     f"compaction stalls {pv['compact_stall'] + sv['compact_stall']}")
+            if "reported_kib" in pv and "reported_kib" in sv:       # reported later, by a kernel worker: the row's sum
+                line += f"; freed memory reported to the VM's host {(pv['reported_kib'] + sv['reported_kib']) / 1024:.0f} MiB"
+        print(line)
     return results
 
 
