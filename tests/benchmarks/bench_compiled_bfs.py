@@ -49,7 +49,7 @@ from bench_floodfill import make_world  # noqa: E402
 from scara_lib import load_robot, load_scene, plan  # noqa: E402
 from scara_lib.floodfill import flood_fill, neighbour_offsets  # noqa: E402
 from scara_lib.planners.dual_grid import dual_grid  # noqa: E402
-from scara_lib.search import bfs, fill_levels, flat  # noqa: E402
+from scara_lib.search import bfs, fill_levels  # noqa: E402
 
 C_SOURCE = r"""
 #include <stdint.h>

@@ -30,11 +30,8 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import importlib
 import math
-import os
 import statistics
-import subprocess
 import sys
 import time
 from pathlib import Path
@@ -42,6 +39,7 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))           # bench_ompl's OMPL set-up, written once
+from _yardsticks import importable                                                  # noqa: E402
 from scara_lib import load_robot, load_scene, plan, time_parameterize, verify_motion   # noqa: E402
 from scara_lib.collision.clearance import MOVING_LINKS, configuration_clearance                        # noqa: E402
 from scara_lib.data import as_box_arrays                                                 # noqa: E402
@@ -53,34 +51,7 @@ GRID_CELL = 0.02
 
 def yardsticks(install: bool) -> bool:
     """Make ``ompl`` and ``fcl`` importable (installing them into the benchmark's own cache if asked)."""
-    def ok():
-        try:
-            importlib.import_module("ompl.base")
-            importlib.import_module("fcl")
-            return True
-        except ImportError:
-            return False
-
-    if ok():
-        return True
-    cache = Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache")) / "scara_lib-bench" / \
-        f"py{sys.version_info.major}.{sys.version_info.minor}"
-    sys.path.insert(0, str(cache))
-    importlib.invalidate_caches()
-    if ok():
-        return True
-    if not install:
-        print(f"ompl and python-fcl are not importable (and not in {cache}); run without --no-install")
-        return False
-    print(f"installing the yardsticks ompl and python-fcl into {cache} (the benchmark's own directory)", flush=True)
-    # --no-deps: numpy is the environment's already (a second copy in the cache would shadow it)
-    done = subprocess.run([sys.executable, "-m", "pip", "install", "--quiet", "--no-deps", "--target", str(cache),
-                           "ompl", "python-fcl"], check=False)
-    importlib.invalidate_caches()
-    if done.returncode != 0 or not ok():
-        print("could not install ompl / python-fcl for this Python (no wheel?): the comparison is skipped")
-        return False
-    return True
+    return importable(("ompl.base", "fcl"), ("ompl", "python-fcl"), install)
 
 
 class FclValidity:

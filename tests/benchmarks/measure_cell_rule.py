@@ -28,7 +28,6 @@ import argparse
 import dataclasses
 import datetime
 import json
-import math
 import sys
 import time
 from pathlib import Path
