@@ -30,8 +30,9 @@ touch of such an array faults in 2 MB pages.  On the shared host of issue 23 (a
 Firecracker virtual machine) no compaction stall was ever counted: the system
 time is the faults themselves, and one costs there from 0.2 ms to 5 ms (a 76 MB
 ``np.full``: 0.2 s the first time in a process, 8 ms after, 40 ms in 4 KB pages),
-most likely the virtual machine's price for memory its host has to back again.
-Safe mode, the larger of the two, pays most of it.
+most likely the virtual machine's price for memory its host has to back again: safe
+5 mm plans run back to back took 0.07-0.09 s of system time each, and 0.26-0.31 s
+each after a 4 s pause.  Safe mode, the larger of the two, pays most of it.
 
 ``--no-hugepages`` runs the same measurements with numpy's transparent-huge-page
 advice off (``NUMPY_MADVISE_HUGEPAGE=0``, numpy's own switch, set before numpy is
