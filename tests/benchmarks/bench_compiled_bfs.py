@@ -243,13 +243,11 @@ def bench_2d(so, repeat):
 
 
 # ---------------------------------------------------------------------------------------- (b)
-def bench_3d(so, repeat, fine):
+def dual_fill_rows(fine):
+    """The rows of (b): ``(safe, cell size, plan()'s result, its dual grid, plan_fill's Levels)`` for
+    paper and safe mode at 2 cm, 1 cm (and 5 mm), after checking that plan_fill is plan()'s fill."""
     robot, scene = load_robot("cobra600"), load_scene("fig08_environment")
     plan(robot, scene)                                    # build the lambdified functions once
-    print("(b) the dual fill of plan(), Cobra 600, fig08_environment")
-    print(f"    {'mode':<6}{'cells':>7} {'states':>10} {'levels':>6}  {'plan fill':>28}  {'bfs kernel':>28}  "
-          f"{'C BFS':>28}  fill / C, bfs / C")
-    worst = 0.0
     for safe in (False, True):
         for cs in (0.02, 0.01) + ((0.005,) if fine else ()):
             sc = dataclasses.replace(scene, cell_size=cs, c1=None, c2=None)
@@ -257,24 +255,35 @@ def bench_3d(so, repeat, fine):
             dg = dual_grid(robot, sc, safe=safe, memory_limit=None)
             lv, _ = plan_fill(dg)
             assert np.array_equal(lv.dist[res.values > 0], res.values[res.values > 0]), "plan_fill is not plan's fill"
-            fg = lv.flat
-            fg8 = as_u8(fg)
-            c_dist, c_reach, c_levels = c_flat_bfs(so, fg8)
-            assert np.array_equal(c_dist, lv.flat_dist), f"C levels differ ({'safe' if safe else 'paper'}, {cs})"
-            assert (c_reach, c_levels) == (lv.reached_at, lv.n_levels)
+            yield safe, cs, res, dg, lv
+            dg = lv = None                                # free the 5 mm arrays before the next row
 
-            def kernel():
-                d = np.full(fg.allowed.size, -1, dtype=np.int32)
-                return bfs(fg.allowed, fg.start, fg.goal_states, fg.steps, open_moves=fg.open_moves, linked=fg.linked,
-                           dist=d)
 
-            (t_fill, t_bfs, t_c), _ = alternate([lambda: plan_fill(dg), kernel, lambda: c_flat_bfs(so, fg8)], repeat)
-            r_fill, r_bfs = t_fill[0] / t_c[0], t_bfs[0] / t_c[0]
-            worst = max(worst, r_fill)
-            print(f"    {'safe' if safe else 'paper':<6}{cs * 1e3:5.0f}mm {fg.allowed.size:>10} {lv.n_levels:>6}  "
-                  f"{ms(t_fill)}  {ms(t_bfs)}  {ms(t_c)}  {verdict(r_fill, 3)}, {r_bfs:.2f}x   "
-                  f"(plan() timed {res.timings['fill'] * 1e3:.1f} ms)")
-            sys.stdout.flush()
+def bench_3d(so, repeat, fine):
+    print("(b) the dual fill of plan(), Cobra 600, fig08_environment")
+    print(f"    {'mode':<6}{'cells':>7} {'states':>10} {'levels':>6}  {'plan fill':>28}  {'bfs kernel':>28}  "
+          f"{'C BFS':>28}  fill / C, bfs / C")
+    worst = 0.0
+    for safe, cs, res, dg, lv in dual_fill_rows(fine):
+        fg = lv.flat
+        fg8 = as_u8(fg)
+        c_dist, c_reach, c_levels = c_flat_bfs(so, fg8)
+        assert np.array_equal(c_dist, lv.flat_dist), f"C levels differ ({'safe' if safe else 'paper'}, {cs})"
+        assert (c_reach, c_levels) == (lv.reached_at, lv.n_levels)
+
+        def kernel():
+            d = np.full(fg.allowed.size, -1, dtype=np.int32)
+            return bfs(fg.allowed, fg.start, fg.goal_states, fg.steps, open_moves=fg.open_moves, linked=fg.linked,
+                       dist=d)
+
+        (t_fill, t_bfs, t_c), _ = alternate([lambda: plan_fill(dg), kernel, lambda: c_flat_bfs(so, fg8)], repeat)
+        r_fill, r_bfs = t_fill[0] / t_c[0], t_bfs[0] / t_c[0]
+        worst = max(worst, r_fill)
+        print(f"    {'safe' if safe else 'paper':<6}{cs * 1e3:5.0f}mm {fg.allowed.size:>10} {lv.n_levels:>6}  "
+              f"{ms(t_fill)}  {ms(t_bfs)}  {ms(t_c)}  {verdict(r_fill, 3)}, {r_bfs:.2f}x   "
+              f"(plan() timed {res.timings['fill'] * 1e3:.1f} ms)")
+        sys.stdout.flush()
+        dg = lv = fg = fg8 = None                          # free the 5 mm arrays before the next row
     return worst
 
 

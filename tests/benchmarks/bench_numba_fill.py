@@ -32,7 +32,6 @@ kernels go to a temporary directory (``NUMBA_CACHE_DIR``), removed at the end.
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import importlib
 import os
 import subprocess
@@ -49,9 +48,7 @@ from _yardsticks import CACHE, importable  # noqa: E402
 from bench_floodfill import make_world  # noqa: E402
 
 import scara_lib.floodfill as floodfill_module  # noqa: E402
-from scara_lib import load_robot, load_scene, plan  # noqa: E402
 from scara_lib.floodfill import flood_fill  # noqa: E402
-from scara_lib.planners.dual_grid import dual_grid  # noqa: E402
 from scara_lib.search import flat  # noqa: E402
 
 def _flat_bfs(allowed, start, goal, steps, open_moves, has_open, linked, has_linked, dist, queue):
@@ -180,36 +177,29 @@ def bench_2d(so, kernel, repeat) -> float:
 
 
 def bench_3d(so, kernel, repeat, fine) -> float:
-    robot, scene = load_robot("cobra600"), load_scene("fig08_environment")
-    plan(robot, scene)                                    # the lambdified functions once
     print("(b) the dual fill of plan(), Cobra 600, fig08_environment")
     print(f"    {'mode':<6}{'cells':>6}  {'plan fill':>27}  {'graph + numba':>27}  {'C BFS':>27}  "
           f"{'fill / C':>8}  {'numba / C':>27}  fill's share of plan()")
     worst = 0.0
-    for safe in (False, True):
-        for cs in (0.02, 0.01) + ((0.005,) if fine else ()):
-            sc = dataclasses.replace(scene, cell_size=cs, c1=None, c2=None)
-            res = plan(robot, sc, safe=safe, memory_limit=None)
-            dg = dual_grid(robot, sc, safe=safe, memory_limit=None)
-            lv, _ = C.plan_fill(dg)
-            fg = lv.flat
-            dist, reach, n_levels = numba_flat(kernel, fg)
-            assert np.array_equal(dist, lv.flat_dist) and (reach, n_levels) == (lv.reached_at, lv.n_levels), \
-                f"numba's levels differ ({'safe' if safe else 'paper'}, {cs})"
-            fg8 = C.as_u8(fg)
+    for safe, cs, res, dg, lv in C.dual_fill_rows(fine):
+        fg = lv.flat
+        dist, reach, n_levels = numba_flat(kernel, fg)
+        assert np.array_equal(dist, lv.flat_dist) and (reach, n_levels) == (lv.reached_at, lv.n_levels), \
+            f"numba's levels differ ({'safe' if safe else 'paper'}, {cs})"
+        fg8 = C.as_u8(fg)
 
-            def with_numba():                             # what plan()'s fill would be: the graph, its layout, numba
-                return numba_flat(kernel, flat(dg.graph()))
+        def with_numba():                             # what plan()'s fill would be: the graph, its layout, numba
+            return numba_flat(kernel, flat(dg.graph()))
 
-            (t_fill, t_nb, t_c), _ = C.alternate([lambda: C.plan_fill(dg), with_numba, lambda: C.c_flat_bfs(so, fg8)],
-                                                 repeat)
-            share = res.timings["fill"] / sum(res.timings.values())
-            r_nb = t_nb[0] / t_c[0]
-            worst = max(worst, r_nb)
-            print(f"    {'safe' if safe else 'paper':<6}{cs * 1e3:4.0f}mm  {C.ms(t_fill)}  {C.ms(t_nb)}  {C.ms(t_c)}  "
-                  f"{t_fill[0] / t_c[0]:7.2f}x  {C.verdict(r_nb, 3)}  {share:5.1%} of {sum(res.timings.values()):.3f} s")
-            sys.stdout.flush()
-            dg = lv = fg = fg8 = None                     # free the 5 mm arrays before the next row
+        (t_fill, t_nb, t_c), _ = C.alternate([lambda: C.plan_fill(dg), with_numba, lambda: C.c_flat_bfs(so, fg8)],
+                                             repeat)
+        share = res.timings["fill"] / sum(res.timings.values())
+        r_nb = t_nb[0] / t_c[0]
+        worst = max(worst, r_nb)
+        print(f"    {'safe' if safe else 'paper':<6}{cs * 1e3:4.0f}mm  {C.ms(t_fill)}  {C.ms(t_nb)}  {C.ms(t_c)}  "
+              f"{t_fill[0] / t_c[0]:7.2f}x  {C.verdict(r_nb, 3)}  {share:5.1%} of {sum(res.timings.values()):.3f} s")
+        sys.stdout.flush()
+        dg = lv = fg = fg8 = None                     # free the 5 mm arrays before the next row
     return worst
 
 
