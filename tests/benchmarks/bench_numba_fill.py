@@ -44,12 +44,13 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import bench_compiled_bfs as C  # noqa: E402
-from _yardsticks import CACHE, importable  # noqa: E402
+from _yardsticks import importable  # noqa: E402
 from bench_floodfill import make_world  # noqa: E402
 
 import scara_lib.floodfill as floodfill_module  # noqa: E402
 from scara_lib.floodfill import flood_fill  # noqa: E402
 from scara_lib.search import flat  # noqa: E402
+
 
 def _flat_bfs(allowed, start, goal, steps, open_moves, has_open, linked, has_linked, dist, queue):
     """The C code's ``flat_bfs`` (bench_compiled_bfs.py) line by line, for numba: a FIFO queue over the
@@ -119,13 +120,9 @@ def child() -> None:
     print(f"{t1 - t0:.6f} {time.perf_counter() - t1:.6f}")
 
 
-def size_mb(*names) -> float:
-    total = 0
-    for name in names:
-        for path in (CACHE / name).rglob("*"):
-            if path.is_file():
-                total += path.stat().st_size
-    return total / 1e6
+def size_mb(*modules) -> float:
+    """Megabytes on disk of the packages of ``modules`` (wherever they were imported from)."""
+    return sum(p.stat().st_size for m in modules for p in Path(m.__file__).parent.rglob("*") if p.is_file()) / 1e6
 
 
 def numba_flat(kernel, fg):
@@ -225,8 +222,8 @@ def main(argv=None) -> int:
         t_compile = time.perf_counter() - t0
         out = subprocess.run([sys.executable, __file__, "--child"], capture_output=True, text=True, check=True)
         t_import, t_load = (float(v) for v in out.stdout.split()[-2:])
-        print(f"numba {numba.__version__} (llvmlite {llvmlite.__version__}): {size_mb('numba', 'llvmlite'):.0f} MB "
-              f"on disk in {CACHE}")
+        print(f"numba {numba.__version__} (llvmlite {llvmlite.__version__}): {size_mb(numba, llvmlite):.0f} MB "
+              f"on disk in {Path(numba.__file__).parent.parent}")
         print(f"    in a new process (numpy and scara_lib imported already): import numba {t_import:.2f} s, the "
               f"kernel's first call {t_load:.2f} s (from numba's cache); compiling it took {t_compile:.2f} s")
         print()
