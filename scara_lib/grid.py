@@ -578,7 +578,7 @@ class Workspace(_checks.ArrayEq):
             m = over
             if m.shape != (2,) + self.obstacle_cells.shape or m.dtype != np.int32:
                 raise _checks.InputError(f"over must be an int32 array of shape {(2,) + self.obstacle_cells.shape}, "
-                                 f"got {m.dtype} {m.shape}")
+                                         f"got {m.dtype} {m.shape}")
             np.maximum(m, 0, out=m)                     # not reached (-1) and the start (0): 0, the levels kept
             for k in (0, 1):
                 np.copyto(m[k], -1, where=self.obstacle_cells & (m[k] == 0))
