@@ -9,7 +9,7 @@ from scara_lib import Box, load_robot, load_scene, plan
 from scara_lib.collision.clearance import (MOVING_LINKS, as_box_arrays, configuration_clearance, cspace_slice,
                                            min_clearance_over_boxes, moving_link_segments, point_box_distance,
                                            segment_box_distance, signed_segment_box_distance)
-from scara_lib.collision.motion import max_point_speed, samples_needed, verify_motion
+from scara_lib.collision.motion import link_travel, max_point_speed, samples_needed, verify_motion
 
 LO, HI = np.zeros(3), np.array([1.0, 0.5, 2.0])
 
@@ -169,6 +169,72 @@ def test_max_point_speed_and_samples():
     pa, pb = robot.link_points(*qa.T, spacing=0.025), robot.link_points(*qb.T, spacing=0.025)
     for name in MOVING_LINKS:
         assert np.all(np.linalg.norm(pb[name] - pa[name], axis=-1).max(axis=-1) <= bound * (1 + 1e-9) + 1e-15)
+
+
+def test_link_travel_hand_values():
+    robot = load_robot("paper_scara")   # a = 0.40, c = 0.30; link 1's axis 0.40 long, link 2's 0.30
+    # θ1 alone, stretched: the arm turns as one, its tip at a + c
+    assert link_travel(robot, [0.0, 0.0, 0.0], [0.1, 0.0, 0.0]) == pytest.approx(0.1 * 0.70)
+    # folded back (θ2 = π), θ1 alone: the tip is at a - c, the elbow farther out, at a
+    assert link_travel(robot, [0.0, math.pi, 0.0], [0.1, math.pi, 0.0]) == pytest.approx(0.1 * 0.40)
+    # θ2 = 90°, Δθ2 = -Δθ1: link 2 keeps its direction and translates with the elbow; the quill adds Δd
+    # along z, at right angles: sqrt((0.1 a)² + 0.05²)
+    q = [0.0, math.pi / 2, 0.0]
+    assert link_travel(robot, q, [0.1, math.pi / 2 - 0.1, 0.05]) == pytest.approx(math.hypot(0.04, 0.05))
+    # θ2 alone, at 90°: link 2 turns about the elbow, its tip by 0.1 c
+    assert link_travel(robot, q, [0.0, math.pi / 2 + 0.1, 0.0]) == pytest.approx(0.1 * 0.30)
+    # a motion that sweeps θ2 through 0 takes the stretched arm's speed, not the ends'
+    sweep = link_travel(robot, [0.0, -0.5, 0.0], [0.2, 0.5, 0.0])
+    assert sweep == pytest.approx(math.sqrt((0.2 * 0.4) ** 2 + (1.2 * 0.3) ** 2 + 2 * 0.2 * 1.2 * 0.4 * 0.3))
+    assert link_travel(robot, np.zeros((2, 3)), [[0.1, 0.0, 0.0], [0.0, 0.0, -0.2]]).tolist() == \
+        pytest.approx([0.07, 0.2])
+
+
+@pytest.mark.parametrize("name", ["paper_scara", "cobra600"])
+def test_link_travel_is_the_axes_largest_speed(name):
+    """No point of a moving link's axis travels farther along a straight joint motion than
+    link_travel says (its path measured over fine steps), which is never more than
+    max_point_speed's sum (the samples' bound) and close to what the fastest point travels."""
+    from scara_lib.collision.clearance import moving_link_segments
+    robot = load_robot(name)
+    R1, R2 = max_point_speed(robot)
+    rng = np.random.default_rng(5)
+    qa = rng.uniform([-2.9, -2.9, 0], [2.9, 2.9, 0.3], (300, 3))
+    dq = rng.normal(0, 0.2, (300, 3))
+    bound = link_travel(robot, qa, qa + dq)
+    assert bound.shape == (300,) and np.all(bound <= np.abs(dq) @ [R1, R2, 1.0])
+    t = np.linspace(0, 1, 9)[:, None]
+
+    def axis_points(q):
+        segs = moving_link_segments(robot, *q.T)
+        return np.concatenate([p0[:, None] + t * (p1 - p0)[:, None] for p0, p1, _ in segs.values()], axis=1)
+
+    prev, travelled = axis_points(qa), 0.0
+    for i in range(1, 65):
+        cur = axis_points(qa + dq * i / 64)
+        travelled = travelled + np.linalg.norm(cur - prev, axis=-1)                      # (300, points)
+        prev = cur
+    most = travelled.max(axis=1)
+    assert np.all(most <= bound * (1 + 1e-9))
+    assert np.median(most / bound) > 0.97
+
+
+def test_link_travel_bounds_how_fast_the_clearance_changes():
+    """What the certifiers rely on: along a motion the clearance changes by at most
+    link_travel times the fraction of the motion (radii included: only the axes count)."""
+    robot = load_robot("cobra600")
+    rng = np.random.default_rng(11)
+    boxes = [Box(lo, lo + rng.uniform(0.05, 0.3, 3), f"b{k}")
+             for k, lo in enumerate(rng.uniform([-0.7, -0.7, 0.0], [0.5, 0.5, 0.4], (6, 3)))]
+    qa = rng.uniform([-1.8, -2.7, 0.0], [1.8, 2.7, 0.21], (200, 3))
+    qb = qa + rng.normal(0, 0.15, (200, 3))
+    s = np.linspace(0, 1, 201)
+    q = qa[:, None] + s[None, :, None] * (qb - qa)[:, None]
+    cl = configuration_clearance(robot, boxes, q[..., 0], q[..., 1], q[..., 2]).clearance        # (200, 201)
+    rate = np.abs(np.diff(cl, axis=1)).max(axis=1) / (s[1] - s[0])
+    bound = link_travel(robot, qa, qb)
+    assert np.all(rate <= bound * (1 + 1e-9) + 1e-12)
+    assert np.max(rate / bound) > 0.9            # some motion comes close: the bound is not loose
 
 
 @pytest.mark.parametrize("seed", [0, 1, 2, 3])

@@ -485,7 +485,8 @@ def test_block_verdicts_are_those_of_one_certify_segments_per_state(name, cell):
                 want.append(bool(certify_segments(robot, scene, q_a, [q_b], margin=dg.margin, tolerance=dg.tolerance,
                                                   clearance_from=dg.clearance[k, f, c, h],
                                                   clearance_to=[dg.clearance[(k,) + tuple(n)]])[0]))
-        assert blocks(s, asked) == want, (k, f, c, h)
+        verdicts = blocks(s)
+        assert [verdicts[j] == 1 for j in asked] == want, (k, f, c, h)
         refused += want.count(False)
         compared += len(want)
     assert compared > 500 and refused > 10               # real verdicts both ways

@@ -336,9 +336,9 @@ def test_heap_search_allowed_callback_equals_the_edges_mask():
         open_moves = with_mask.open_moves
         asked = []
 
-        def allowed(state, move_ids):
-            asked.append(len(move_ids))
-            return [bool(open_moves[j, state]) for j in move_ids]
+        def allowed(state):
+            asked.append(state)
+            return open_moves[:, state].tolist()
 
         costs = np.array([1.0, 1.0, 2.0, 2.0, 3.0, 3.0])
         a = heap_search(with_mask, costs=costs)
@@ -347,7 +347,7 @@ def test_heap_search_allowed_callback_equals_the_edges_mask():
         assert (math.isnan(a.cost) and math.isnan(b.cost)) or a.cost == b.cost
         if a.goal_state is not None:
             assert path_of(a) == path_of(b)
-        assert asked and max(asked) <= 6
+        assert asked and len(set(asked)) == len(asked)                  # once per expanded state
 
 
 # ---------------------------------------------------------------- the edge cases of the doctests

@@ -50,10 +50,10 @@ import numpy as np
 
 from .. import _checks
 from ..kinematics import Scara, as_robot
-from .clearance import MOVING_LINKS, as_box_arrays, configuration_clearance
+from .clearance import MOVING_LINKS, as_box_arrays, configuration_clearance, moving_link_segments
 
-__all__ = ["MotionCheck", "Worst", "TIE", "verify_motion", "max_point_speed", "samples_needed", "certify_motions",
-           "certify_segments", "certify_pairs", "MIN_TOLERANCE", "MAX_SAMPLES", "CHUNK"]
+__all__ = ["MotionCheck", "Worst", "TIE", "verify_motion", "max_point_speed", "link_travel", "samples_needed",
+           "certify_motions", "certify_segments", "certify_pairs", "MIN_TOLERANCE", "MAX_SAMPLES", "CHUNK"]
 
 #: configurations evaluated per chunk: bounds memory whatever the path length
 #: and the tolerance
@@ -116,6 +116,121 @@ def max_point_speed(robot: Scara) -> tuple[float, float]:
         if cap.frame in origin2:
             R2 = max(R2, origin2[cap.frame] + arm)
     return R1, R2
+
+
+def link_travel(robot: Scara, q_a, q_b) -> np.ndarray:
+    """The largest speed of a point of a moving link's axis along straight joint
+    motions ``q_a -> q_b``, in metres per unit of the motion's ``s``: between
+    ``s`` and ``s'`` no such point travels farther than this times ``|s' - s|``
+    (the bound the certifiers use between two samples).
+
+    A link's clearance is its axis segment's signed distance to the boxes minus
+    its radius, a constant, so it changes no faster than the axis's points move.
+    Along the motion the joints turn at constant rates ``(Δθ1, Δθ2, Δd)`` per
+    unit of ``s``.  A point of link 1 at ``ρ`` from the z0 axis moves at
+    ``|Δθ1| ρ``.  A point of link 2 or of the quill sits at a vector ``u``
+    (length ``ρ``) from the elbow, which is at ``e`` (length ``a``) from the z0
+    axis; ``e`` turns at ``Δθ1`` and ``u`` at the link's own rate ``Δθ1 + Δθ2``,
+    and the angle between them is ``θ2 + φ`` (``φ``: the point's angle seen from
+    the elbow when θ2 = 0).  Its horizontal speed is therefore
+
+        ``|v|² = Δθ1² a² + (Δθ1 + Δθ2)² ρ² + 2 Δθ1 (Δθ1 + Δθ2) a ρ cos(θ2 + φ)``
+
+    (plus ``Δd²`` for the quill, which moves along z), largest where the cosine
+    is, over the range of θ2 the motion sweeps.  The speed is a convex function
+    of the point, so over an axis segment it is largest at one of its two ends:
+    the bound is the largest of these ends' speeds, the motion's own maximum
+    (up to rounding).  It is never more than :func:`max_point_speed`'s
+    ``|Δθ1| R1 + |Δθ2| R2 + |Δd|``, which sets the number of samples
+    (:func:`samples_needed`; that sum adds the speeds as if every arm pointed
+    the same way and counts the radii), and mostly less than half of it: a
+    median of 0.4 on the diagonal moves the safe A* certifies at 2 cm cells on
+    the bundled Cobra scenes.  A smaller bound settles more gaps between samples
+    without evaluating them (:func:`certify_motions`); the samples, and so the
+    verdicts, stay the same.
+
+    Parameters
+    ----------
+    robot : Scara
+    q_a, q_b : array_like, shape (..., 3)
+        The motions' ends (θ1, θ2, d), radians and metres (broadcast together).
+
+    Returns
+    -------
+    ndarray of float, shape (...)
+        Metres.
+
+    Examples
+    --------
+    >>> from scara_lib import load_robot
+    >>> robot = load_robot("cobra600")       # a = 0.325, link 2's axis 0.275 long, the quill at its end
+    >>> R1, R2 = max_point_speed(robot)
+    >>> round(0.1 * R1 + 0.1 * R2, 6)         # the bound that sets the samples, θ1 and θ2 by 0.1 rad
+    0.0975
+    >>> # stretched (θ2 = 0), the arm turns as one: its tip, at a + c = 0.6 m, moves 0.1 · 0.6
+    >>> round(float(link_travel(robot, [0.0, 0.0, 0.0], [0.1, 0.0, 0.0])), 6)
+    0.06
+    >>> # θ2 = 90°, θ1 and θ2 turning opposite ways: link 2 translates, its points by 0.1 · a
+    >>> round(float(link_travel(robot, [0.0, 1.5707963, 0.0], [0.1, 1.4707963, 0.0])), 6)
+    0.0325
+    """
+    q_a, q_b = np.broadcast_arrays(np.asarray(q_a, dtype=float), np.asarray(q_b, dtype=float))
+    w1, w2, wd = np.moveaxis(q_b - q_a, -1, 0)
+    w12 = w1 + w2
+    g = w1 * w12
+    up = g >= 0                                  # the speed rises with the cosine: its largest value counts
+    lo2, hi2 = np.minimum(q_a[..., 1], q_b[..., 1]), np.maximum(q_a[..., 1], q_b[..., 1])
+    a, rho1, ends = _axis_geometry(robot)
+    out = np.abs(w1) * rho1                                                          # link 1's axis
+    base = w1 * w1 * (a * a)                                                         # the elbow's speed²
+    with np.errstate(invalid="ignore"):          # joints not finite: the bound is not either
+        for rho, phi, with_d in ends:
+            v2 = base
+            if rho > 0:
+                lo, hi = lo2 + phi, hi2 + phi
+                c_lo, c_hi = np.cos(lo), np.cos(hi)
+                cos = np.where(up, np.maximum(c_lo, c_hi), np.minimum(c_lo, c_hi))
+                # the cosine's own extreme inside the range swept: 1 at a multiple of 2π, -1 at π more
+                shift = np.where(up, 0.0, math.pi)
+                inside = np.floor((hi - shift) / (2 * math.pi)) >= np.ceil((lo - shift) / (2 * math.pi))
+                cos = np.where(inside, np.where(up, 1.0, -1.0), cos)
+                v2 = np.maximum(base + w12 * w12 * (rho * rho) + (2 * a * rho) * g * cos, 0.0)
+            if with_d:
+                v2 = v2 + wd * wd
+            out = np.maximum(out, np.sqrt(v2))
+    return out
+
+
+_AXES: dict = {}                                 # _axis_geometry's, per robot geometry
+
+
+def _axis_geometry(robot: Scara):
+    """``(a, ρ1, ends)`` of :func:`link_travel`, read from the robot's own transforms at
+    θ1 = θ2 = d = 0 (once per robot): the elbow's distance from the z0 axis; the
+    farthest end of link 1's axis from it; for the ends of the other moving links'
+    axes, ``(ρ, φ, with_d)`` each once: the distance from the joint-2 axis, the angle
+    from the elbow's direction, and whether d moves it (the quill)."""
+    caps = tuple(robot.links[name] for name in MOVING_LINKS)
+    key = (robot.a, robot.b, robot.c, robot.e, caps)
+    if key in _AXES:
+        return _AXES[key]
+    base = robot.frame(1, 0.0, 0.0, 0.0)[:2, 3]
+    elbow = robot.frame(2, 0.0, 0.0, 0.0)[:2, 3]
+    u = elbow - base
+    rho1, ends = 0.0, {}
+    for cap, (p0, p1, _) in zip(caps, moving_link_segments(robot, 0.0, 0.0, 0.0).values()):
+        for p in (p0, p1):
+            x = p[:2] - (base if cap.frame == 1 else elbow)
+            rho = float(math.hypot(*x))
+            if cap.frame == 1:
+                rho1 = max(rho1, rho)
+                continue
+            phi = float(math.atan2(u[0] * x[1] - u[1] * x[0], u @ x)) if rho > 0 else 0.0
+            ends[rho, phi] = ends.get((rho, phi), False) or cap.frame == 3
+    if len(_AXES) >= 64:                         # a few robots in practice; never unbounded
+        _AXES.clear()
+    out = _AXES[key] = (float(math.hypot(*u)), rho1, tuple((r, f, d) for (r, f), d in ends.items()))
+    return out
 
 
 def _sample_counts(robot, q_a, q_b, tolerance):
@@ -420,7 +535,9 @@ def certify_motions(evaluate, n: np.ndarray, delta: np.ndarray, low: np.ndarray,
     n : ndarray of int, (E,)
         :func:`samples_needed` of each motion.
     delta : ndarray, (E,)
-        The largest displacement of a link point over each motion, metres.
+        The largest displacement of a link point over each motion, metres
+        (:func:`link_travel`; any upper bound gives the same verdicts, a
+        tighter one from fewer samples).
     low : ndarray, (E, *T)
         The smaller clearance of each motion's two ends (samples ``j = 0`` and ``n``).
     threshold : float
@@ -593,9 +710,7 @@ def certify_segments(robot: Scara, boxes, q_from, q_to, *, margin: float = 0.0, 
 def _certify(robot, B, q_a, q_b, clearance_from, clearance_to, margin, tolerance):
     """The verdicts of motions ``q_a -> q_b``, checked arguments: ``q_a`` (3,) (one start for
     all) or (M, 3) (one each), ``q_b`` (M, 3), the ends' clearances (M,) or scalars."""
-    R1, R2 = max_point_speed(robot)
-    dq = np.abs(q_b - q_a)
-    delta = dq[:, 0] * R1 + dq[:, 1] * R2 + dq[:, 2]
+    delta = link_travel(robot, q_a, q_b)
     one = q_a.ndim == 1
 
     def evaluate(e, s):

@@ -32,7 +32,7 @@ from ..kinematics import IKReason, Scara, as_robot
 from ..search.graph import edge_array, state_array
 from .clearance import (arm_clearance, gap_z, min_clearance_over_boxes, moving_link_segments, quill_span,
                         rect_distance, vertical_clearance)
-from .motion import check_tolerance, certify_motions, max_point_speed, samples_needed
+from .motion import check_tolerance, certify_motions, link_travel, samples_needed
 
 __all__ = ["SafeMasks", "CellClearance", "safe_cell_masks", "safe_cell_arrays", "safe_node_masks", "node_clearance"]
 
@@ -79,11 +79,10 @@ def _planar_moves(robot, B: BoxArrays, qa, qb, z, low_arm, low_quill, need, thr,
     E = len(qa)
     if E == 0:
         return np.zeros(need.shape, dtype=bool)
-    R1, R2 = max_point_speed(robot)
-    dq = np.abs(qb - qa)
-    delta = dq[:, 0] * R1 + dq[:, 1] * R2
     zeros = np.zeros((E, 1))
-    n = samples_needed(robot, np.hstack([qa, zeros]), np.hstack([qb, zeros]), tolerance)
+    qa3, qb3 = np.hstack([qa, zeros]), np.hstack([qb, zeros])
+    delta = link_travel(robot, qa3, qb3)
+    n = samples_needed(robot, qa3, qb3, tolerance)
     q_lo, q_hi, r_q = quill_span(robot)
     dz = gap_z(z + q_lo, z + q_hi, B.lo, B.hi)                                        # (T, B)
 
@@ -303,14 +302,14 @@ def safe_cell_arrays(robot: Scara, grid: WorkspaceGrid, boxes, ik: ColumnIK, ban
     # Only the column pairs it leaves open go to _planar_moves, with just the layers left open:
     # its verdict on a layer does not depend on the other layers it is given.  (The blocks and
     # the batches of pairs are sized by H, not Hs: the same pairs go together as on the whole grid.)
-    R1, R2 = max_point_speed(robot)
     pairs = max(1, (1 << 18) // max(1, H))
     for axis in (0, 1):
         a = (slice(None), slice(0, F - 1), slice(None)) if axis == 0 else (slice(None), slice(None), slice(0, C - 1))
         b = (slice(None), slice(1, F), slice(None)) if axis == 0 else (slice(None), slice(None), slice(1, C))
         Fp, Cp = (F - 1, C) if axis == 0 else (F, C - 1)
         # the same arithmetic as _planar_moves' and certify_motions', so the same verdicts
-        half = (np.abs(t1[b] - t1[a]) * R1 + np.abs(t2[b] - t2[a]) * R2) / 2            # (2, F', C')
+        half = link_travel(robot, np.stack([t1[a], t2[a], np.zeros(t1[a].shape)], axis=-1),
+                           np.stack([t1[b], t2[b], np.zeros(t1[b].shape)], axis=-1)) / 2     # (2, F', C')
         arm_fast = np.minimum(arm[a], arm[b]) - half >= thr                             # (2, F', C')
         out = edges[(slice(None), move_index(axis, +1)) + a[1:] + slab]                 # (2, F', C', Hs), a view
         slow = []                                                                       # (k, f, c, layers left)

@@ -162,7 +162,8 @@ class _BlockMoves:
         self.in_block = np.argwhere(np.ones((b, b, b), bool))                      # (b³, 3) the cells of a block
         self.move_lin = self.moves @ np.array([b * b, b, 1])                        # a move's change of cell number
 
-    def __call__(self, s, move_ids):
+    def __call__(self, s):
+        """The verdicts of the M moves out of flat state ``s``: a row of bytes, 1 where allowed."""
         # the flat state's (k, f, c, h) in plain integers: fg.unflat costs 40 µs a call here
         k, p = divmod(s, self.Pn)
         f, r = divmod(p, self.Cp * self.Hp)
@@ -176,8 +177,7 @@ class _BlockMoves:
             M = out.shape[-1]
             buf = out.tobytes()
             rows = self.rows[key] = [buf[i:i + M] for i in range(0, len(buf), M)]
-        v = rows[((f % b) * b + c % b) * b + h % b]
-        return [v[j] == 1 for j in move_ids]
+        return rows[((f % b) * b + c % b) * b + h % b]
 
     def _block(self, k, bf, bc, bh):
         """Verdicts (BLOCK, BLOCK, BLOCK, M) of every move out of the block's free states

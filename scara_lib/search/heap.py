@@ -73,10 +73,11 @@ def heap_search(fg: FlatGraph, *, costs, switch_cost: float = 0.0, heuristic=Non
     heuristic : ndarray, (Pn,), optional
         ``H`` per padded cell (the same in both layers); it must be consistent.
     allowed : callable, optional
-        ``allowed(state, move_ids) -> list of bool``: which of the candidate moves out
-        of an expanded state may be taken (checked lazily, e.g. a motion certified
-        only when the search wants it); default: every move into an allowed state
-        (and open, with ``fg.open_moves``).
+        ``allowed(state) -> verdicts`` indexed by move: ``verdicts[j]`` is true when move
+        ``j`` out of the expanded ``state`` may be taken (read only for the moves into
+        free states not yet expanded; decided lazily, e.g. motions certified only when
+        the search reaches them); default: every move into an allowed state (and open,
+        with ``fg.open_moves``).
 
     Returns
     -------
@@ -116,8 +117,8 @@ def heap_search(fg: FlatGraph, *, costs, switch_cost: float = 0.0, heuristic=Non
         else:
             cand = [(n, gs + c, j) for j, off, c in offs if free[n := s + off] and not closed[n] and opened[j][s]]
         if allowed is not None and cand:
-            ok = allowed(s, [t[2] for t in cand])
-            cand = [t for t, yes in zip(cand, ok) if yes]
+            verdict = allowed(s)
+            cand = [t for t in cand if verdict[t[2]]]
         # the elbow change: the same cell in the other layer (never out of the start itself)
         if link is not None and s != s0 and link[s % half]:
             n = s - half if s >= half else s + half
