@@ -190,6 +190,19 @@ def test_link_travel_hand_values():
         pytest.approx([0.07, 0.2])
 
 
+def test_link_travel_refuses_bad_input():
+    from scara_lib._checks import InputError
+    robot = load_robot("cobra600")
+    with pytest.raises(InputError, match=r"shape \(\.\.\., 3\)"):
+        link_travel(robot, [0.0, 0.0], [0.1, 0.0])
+    with pytest.raises(InputError, match="broadcast together"):
+        link_travel(robot, np.zeros((2, 3)), np.zeros((3, 3)))
+    with pytest.raises(InputError, match="q_b must be a number"):
+        link_travel(robot, [0.0, 0.0, 0.0], None)
+    with pytest.raises(InputError, match="robot must be a Scara"):
+        link_travel("cobra600", [0.0, 0.0, 0.0], [0.1, 0.0, 0.0])
+
+
 @pytest.mark.parametrize("name", ["paper_scara", "cobra600"])
 def test_link_travel_is_the_axes_largest_speed(name):
     """No point of a moving link's axis travels farther along a straight joint motion than

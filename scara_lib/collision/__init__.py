@@ -14,7 +14,7 @@ from .clearance import (MOVING_LINKS, ConfigurationClearance, CSpaceSlice, arm_c
                         rect_distance, segment_box_distance, signed_segment_box_distance, vertical_clearance)
 from .cells import TOUCH, Occupancy, cell_masks, inside_matrix, link_cells, link_occupancy, node_masks, pose_free
 from .motion import (MAX_SAMPLES, MIN_TOLERANCE, MotionCheck, Worst, certify_motions, certify_segments,
-                     max_point_speed, samples_needed, verify_motion)
+                     link_travel, max_point_speed, samples_needed, verify_motion)
 from .swept import SafeMasks, node_clearance, safe_cell_masks, safe_node_masks
 
 __all__ = ["MOVING_LINKS", "ConfigurationClearance", "CSpaceSlice", "arm_clearance", "configuration_clearance",
@@ -22,5 +22,5 @@ __all__ = ["MOVING_LINKS", "ConfigurationClearance", "CSpaceSlice", "arm_clearan
            "min_clearance_over_boxes", "moving_link_segments", "point_box_distance", "quill_span", "rect_distance",
            "segment_box_distance", "signed_segment_box_distance", "vertical_clearance", "TOUCH", "Occupancy",
            "cell_masks", "inside_matrix", "link_cells", "link_occupancy", "node_masks", "pose_free", "MAX_SAMPLES",
-           "MIN_TOLERANCE", "MotionCheck", "Worst", "certify_motions", "certify_segments", "max_point_speed",
-           "samples_needed", "verify_motion", "SafeMasks", "node_clearance", "safe_cell_masks", "safe_node_masks"]
+           "MIN_TOLERANCE", "MotionCheck", "Worst", "certify_motions", "certify_segments", "link_travel",
+           "max_point_speed", "samples_needed", "verify_motion", "SafeMasks", "node_clearance", "safe_cell_masks", "safe_node_masks"]

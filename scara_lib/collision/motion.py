@@ -174,7 +174,15 @@ def link_travel(robot: Scara, q_a, q_b) -> np.ndarray:
     >>> round(float(link_travel(robot, [0.0, 1.5707963, 0.0], [0.1, 1.4707963, 0.0])), 6)
     0.0325
     """
-    q_a, q_b = np.broadcast_arrays(np.asarray(q_a, dtype=float), np.asarray(q_b, dtype=float))
+    as_robot(robot)
+    q_a, q_b = (_checks.float_array(q, name) for q, name in ((q_a, "q_a"), (q_b, "q_b")))
+    if q_a.shape[-1:] != (3,) or q_b.shape[-1:] != (3,):
+        raise _checks.InputError(f"q_a and q_b must be joint rows (θ1, θ2, d), shape (..., 3), "
+                                 f"got {q_a.shape} and {q_b.shape}")
+    try:
+        q_a, q_b = np.broadcast_arrays(q_a, q_b)
+    except ValueError:
+        raise _checks.InputError(f"q_a and q_b must broadcast together, got {q_a.shape} and {q_b.shape}") from None
     w1, w2, wd = np.moveaxis(q_b - q_a, -1, 0)
     w12 = w1 + w2
     g = w1 * w12
