@@ -208,7 +208,6 @@ def test_link_travel_is_the_axes_largest_speed(name):
     """No point of a moving link's axis travels farther along a straight joint motion than
     link_travel says (its path measured over fine steps), which is never more than
     max_point_speed's sum (the samples' bound) and close to what the fastest point travels."""
-    from scara_lib.collision.clearance import moving_link_segments
     robot = load_robot(name)
     R1, R2 = max_point_speed(robot)
     rng = np.random.default_rng(5)

@@ -23,4 +23,5 @@ __all__ = ["MOVING_LINKS", "ConfigurationClearance", "CSpaceSlice", "arm_clearan
            "segment_box_distance", "signed_segment_box_distance", "vertical_clearance", "TOUCH", "Occupancy",
            "cell_masks", "inside_matrix", "link_cells", "link_occupancy", "node_masks", "pose_free", "MAX_SAMPLES",
            "MIN_TOLERANCE", "MotionCheck", "Worst", "certify_motions", "certify_segments", "link_travel",
-           "max_point_speed", "samples_needed", "verify_motion", "SafeMasks", "node_clearance", "safe_cell_masks", "safe_node_masks"]
+           "max_point_speed", "samples_needed", "verify_motion", "SafeMasks", "node_clearance", "safe_cell_masks",
+           "safe_node_masks"]

@@ -180,13 +180,21 @@ def link_travel(robot: Scara, q_a, q_b) -> np.ndarray:
         raise _checks.InputError(f"q_a and q_b must be joint rows (θ1, θ2, d), shape (..., 3), "
                                  f"got {q_a.shape} and {q_b.shape}")
     try:
-        q_a, q_b = np.broadcast_arrays(q_a, q_b)
+        np.broadcast_shapes(q_a.shape, q_b.shape)
     except ValueError:
         raise _checks.InputError(f"q_a and q_b must broadcast together, got {q_a.shape} and {q_b.shape}") from None
+    return _link_travel(robot, q_a, q_b)
+
+
+def _link_travel(robot: Scara, q_a, q_b) -> np.ndarray:
+    """:func:`link_travel` of checked float arrays (motion by motion, on the certifiers' hot path)."""
+    q_a, q_b = np.broadcast_arrays(q_a, q_b)
     w1, w2, wd = np.moveaxis(q_b - q_a, -1, 0)
     w12 = w1 + w2
     g = w1 * w12
     up = g >= 0                                  # the speed rises with the cosine: its largest value counts
+    extreme = np.where(up, 1.0, -1.0)            # the cosine's extreme to look for,
+    shift = np.where(up, 0.0, math.pi)           # at a multiple of 2π past this
     lo2, hi2 = np.minimum(q_a[..., 1], q_b[..., 1]), np.maximum(q_a[..., 1], q_b[..., 1])
     a, rho1, ends = _axis_geometry(robot)
     out = np.abs(w1) * rho1                                                          # link 1's axis
@@ -198,10 +206,9 @@ def link_travel(robot: Scara, q_a, q_b) -> np.ndarray:
                 lo, hi = lo2 + phi, hi2 + phi
                 c_lo, c_hi = np.cos(lo), np.cos(hi)
                 cos = np.where(up, np.maximum(c_lo, c_hi), np.minimum(c_lo, c_hi))
-                # the cosine's own extreme inside the range swept: 1 at a multiple of 2π, -1 at π more
-                shift = np.where(up, 0.0, math.pi)
+                # that extreme where the range swept holds it
                 inside = np.floor((hi - shift) / (2 * math.pi)) >= np.ceil((lo - shift) / (2 * math.pi))
-                cos = np.where(inside, np.where(up, 1.0, -1.0), cos)
+                cos = np.where(inside, extreme, cos)
                 v2 = np.maximum(base + w12 * w12 * (rho * rho) + (2 * a * rho) * g * cos, 0.0)
             if with_d:
                 v2 = v2 + wd * wd
@@ -718,7 +725,7 @@ def certify_segments(robot: Scara, boxes, q_from, q_to, *, margin: float = 0.0, 
 def _certify(robot, B, q_a, q_b, clearance_from, clearance_to, margin, tolerance):
     """The verdicts of motions ``q_a -> q_b``, checked arguments: ``q_a`` (3,) (one start for
     all) or (M, 3) (one each), ``q_b`` (M, 3), the ends' clearances (M,) or scalars."""
-    delta = link_travel(robot, q_a, q_b)
+    delta = _link_travel(robot, q_a, q_b)
     one = q_a.ndim == 1
 
     def evaluate(e, s):
