@@ -294,6 +294,11 @@ def test_heap_search_equals_the_brute_force(seed):
         assert own == pytest.approx(r.cost, abs=1e-12), name
         assert switches == want[1], f"{name}: among equal costs the fewer switches"
         assert r.n_expanded <= r.n_reached and int(r.closed.sum()) == r.n_expanded
+        # the parents: -1 at the start, and every other expanded state's parent expanded before it
+        assert r.parent[fg.start] == -1, name
+        others = np.flatnonzero(r.closed)
+        others = others[others != fg.start]
+        assert (r.parent[others] >= 0).all() and r.closed[r.parent[others]].all(), name
 
 
 @pytest.mark.parametrize("seed", range(6), ids=[f"seed{s}" for s in range(6)])

@@ -56,7 +56,6 @@ from __future__ import annotations
 
 import math
 import time
-from array import array
 from dataclasses import dataclass
 
 import numpy as np
@@ -431,15 +430,19 @@ def plan_metric(robot: Scara, scene: Scene, *, method: str = "astar", connectivi
     w = np.ones(len(moves)) if unit else np.sqrt(((moves * scale) ** 2).sum(axis=1))
     h = None
     if method == "astar":
-        idx = np.indices(fg.padded, dtype=np.float64)
-        diff = np.abs(idx - (np.asarray(ws.goal_cell, float) + 1)[:, None, None, None])
+        # per axis the padded cells' distance to the goal cell, combined by broadcasting: one
+        # (F, C, H) array, not the (3, F, C, H) ones of np.indices (about 1 GB at 5 mm cells)
+        df, dc, dh = (np.abs(np.arange(n, dtype=np.float64) - (g + 1)).reshape(shape)
+                      for n, g, shape in zip(fg.padded, np.asarray(ws.goal_cell, float),
+                                             ((-1, 1, 1), (1, -1, 1), (1, 1, -1))))
         if unit:
-            h = {1: diff.sum(axis=0), 2: np.maximum(diff.max(axis=0), np.ceil(diff.sum(axis=0) / 2)),
-                 3: diff.max(axis=0)}[common["connectivity"]]
+            total = lambda: df + dc + dh                                                        # noqa: E731
+            h = {1: total, 2: lambda: np.maximum(np.maximum(np.maximum(df, dc), dh), np.ceil(total() / 2)),
+                 3: lambda: np.maximum(np.maximum(df, dc), dh)}[common["connectivity"]]()
         else:
-            h = np.sqrt(((diff * scale[:, None, None, None]) ** 2).sum(axis=0))
+            h = (df * scale[0]) ** 2 + (dc * scale[1]) ** 2 + (dh * scale[2]) ** 2
+            np.sqrt(h, out=h)
         h = h.reshape(-1)
-        del idx, diff
     # the paper's model without a θ1 seam needs no check beyond the free states (a diagonal can
     # cross the seam where no face move does: the two columns of a corner straddle it)
     lazy = _BlockMoves(robot, dg, moves, fg) if len(moves) > 6 and (
@@ -454,7 +457,7 @@ def plan_metric(robot: Scara, scene: Scene, *, method: str = "astar", connectivi
         closed = _component(fg, decide)            # never None: no goal is reachable even with every move
         count = int(closed.sum())
         out = HeapResult(goal_state=None, cost=math.nan, n_expanded=count, n_reached=count, closed=closed,
-                         parent=array("q"))
+                         parent=np.zeros(0, dtype=np.int64))
         lazy = decide
     if out is None:
         out = heap_search(fg, costs=w, switch_cost=float(switch_cost), heuristic=h, allowed=lazy)

@@ -32,7 +32,6 @@ from __future__ import annotations
 
 import heapq
 import math
-from array import array
 from dataclasses import dataclass
 
 import numpy as np
@@ -57,7 +56,7 @@ class HeapResult:
     n_expanded: int
     n_reached: int
     closed: np.ndarray
-    parent: array
+    parent: np.ndarray
 
 
 def heap_search(fg: FlatGraph, *, costs, switch_cost: float = 0.0, heuristic=None, allowed=None) -> HeapResult:
@@ -84,20 +83,23 @@ def heap_search(fg: FlatGraph, *, costs, switch_cost: float = 0.0, heuristic=Non
     HeapResult
     """
     S, half = fg.allowed.size, fg.Pn
-    free = bytearray(fg.allowed.tobytes())
-    goal = bytearray(fg.goal.tobytes())
-    link = bytearray(fg.linked.tobytes()) if fg.linked is not None else None
-    # plain Python containers: the loop below runs once per state, numpy scalars would cost more
-    opened = [bytearray(row.tobytes()) for row in fg.open_moves] if fg.open_moves is not None else None
+    # plain Python containers and memoryviews: the loop below runs once per state, and indexing
+    # them costs less than numpy scalars
+    free = bytearray(_bytes(fg.allowed))
+    goal = bytearray(_bytes(fg.goal))
+    link = bytearray(_bytes(fg.linked)) if fg.linked is not None else None
+    opened = [bytearray(_bytes(row)) for row in fg.open_moves] if fg.open_moves is not None else None
     offs = [(j, int(o), float(c)) for j, (o, c) in enumerate(zip(fg.steps, np.asarray(costs, dtype=float)))]
-    h = array("d", np.asarray(heuristic, dtype=float).tobytes()) if heuristic is not None else None
+    h = memoryview(np.ascontiguousarray(heuristic, dtype=float)) if heuristic is not None else None
     INF = math.inf
-    g = array("d", [INF]) * S
-    sw = array("i", [0]) * S
-    parent = array("q", [-1]) * S
-    closed = bytearray(S)
+    # the per-state arrays start as zeros (np.zeros: pages the system gives on first touch), so a search
+    # touches the memory of the states it reaches, not of the whole grid (hundreds of MB at 5 mm cells):
+    # a state is reached when sw1, its layer changes + 1, is not 0; its cost g is valid only then
+    g_arr, sw1_arr, parent_arr = np.zeros(S), np.zeros(S, dtype=np.int32), np.zeros(S, dtype=np.int64)
+    g, sw1, parent = memoryview(g_arr), memoryview(sw1_arr), memoryview(parent_arr)
+    closed = bytearray(S)                # (1 byte a state: a bytearray, the fastest to test)
     s0 = fg.start
-    g[s0] = 0.0
+    g[s0], sw1[s0], parent[s0] = 0.0, 1, -1
     heap = [(h[s0 % half] if h is not None else 0.0, 0, s0)]
     push, pop = heapq.heappush, heapq.heappop
     n_exp, n_reached, goal_state = 0, 1, None
@@ -126,18 +128,27 @@ def heap_search(fg: FlatGraph, *, costs, switch_cost: float = 0.0, heuristic=Non
                 cand.append((n, gs + switch_cost, -1))
         for n, ng, j in cand:
             nsw = s_sw + 1 if j < 0 else s_sw
-            gn = g[n]
-            if ng < gn or (ng == gn and nsw < sw[n]):
-                if gn == INF:
-                    n_reached += 1
-                g[n] = ng
-                sw[n] = nsw
-                parent[n] = s
-                push(heap, (ng + h[n % half] if h is not None else ng, nsw, n))
-    closed_np = np.frombuffer(bytes(closed), dtype=bool)
+            seen = sw1[n]
+            if seen:
+                gn = g[n]
+                if not (ng < gn or (ng == gn and nsw + 1 < seen)):
+                    continue
+            elif ng < INF:                             # (as an unreached state's cost were inf)
+                n_reached += 1
+            else:
+                continue
+            g[n] = ng
+            sw1[n] = nsw + 1
+            parent[n] = s
+            push(heap, (ng + h[n % half] if h is not None else ng, nsw, n))
     cost = g[goal_state] if goal_state is not None else math.nan
-    return HeapResult(goal_state=goal_state, cost=cost, n_expanded=n_exp, n_reached=n_reached, closed=closed_np,
-                      parent=parent)
+    return HeapResult(goal_state=goal_state, cost=cost, n_expanded=n_exp, n_reached=n_reached,
+                      closed=np.frombuffer(closed, dtype=bool), parent=parent_arr)
+
+
+def _bytes(a: np.ndarray) -> memoryview:
+    """The bytes of a bool array, without a copy when it is contiguous."""
+    return memoryview(np.ascontiguousarray(a)).cast("B")
 
 
 def path_of(result: HeapResult) -> list[int]:
@@ -145,6 +156,6 @@ def path_of(result: HeapResult) -> list[int]:
     if result.goal_state is None:
         raise ValueError("the goal was not reached: there is no path")
     path = [result.goal_state]
-    while result.parent[path[-1]] >= 0:
-        path.append(result.parent[path[-1]])
+    while (p := int(result.parent[path[-1]])) >= 0:
+        path.append(p)
     return path[::-1]
