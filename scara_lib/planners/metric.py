@@ -435,13 +435,15 @@ def plan_metric(robot: Scara, scene: Scene, *, method: str = "astar", connectivi
         df, dc, dh = (np.abs(np.arange(n, dtype=np.float64) - (g + 1)).reshape(shape)
                       for n, g, shape in zip(fg.padded, np.asarray(ws.goal_cell, float),
                                              ((-1, 1, 1), (1, -1, 1), (1, 1, -1))))
-        if unit:
-            total = lambda: df + dc + dh                                                        # noqa: E731
-            h = {1: total, 2: lambda: np.maximum(np.maximum(np.maximum(df, dc), dh), np.ceil(total() / 2)),
-                 3: lambda: np.maximum(np.maximum(df, dc), dh)}[common["connectivity"]]()
-        else:
+        if not unit:
             h = (df * scale[0]) ** 2 + (dc * scale[1]) ** 2 + (dh * scale[2]) ** 2
             np.sqrt(h, out=h)
+        elif common["connectivity"] == 1:
+            h = df + dc + dh
+        elif common["connectivity"] == 3:
+            h = np.maximum(np.maximum(df, dc), dh)
+        else:
+            h = np.maximum(np.maximum(np.maximum(df, dc), dh), np.ceil((df + dc + dh) / 2))
         h = h.reshape(-1)
     # the paper's model without a θ1 seam needs no check beyond the free states (a diagonal can
     # cross the seam where no face move does: the two columns of a corner straddle it)

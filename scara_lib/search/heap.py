@@ -90,7 +90,7 @@ def heap_search(fg: FlatGraph, *, costs, switch_cost: float = 0.0, heuristic=Non
     link = bytearray(_bytes(fg.linked)) if fg.linked is not None else None
     opened = [bytearray(_bytes(row)) for row in fg.open_moves] if fg.open_moves is not None else None
     offs = [(j, int(o), float(c)) for j, (o, c) in enumerate(zip(fg.steps, np.asarray(costs, dtype=float)))]
-    h = memoryview(np.ascontiguousarray(heuristic, dtype=float)) if heuristic is not None else None
+    h = memoryview(np.ascontiguousarray(heuristic, dtype=float).reshape(-1)) if heuristic is not None else None
     INF = math.inf
     # the per-state arrays start as zeros (np.zeros: pages the system gives on first touch), so a search
     # touches the memory of the states it reaches, not of the whole grid (hundreds of MB at 5 mm cells):
@@ -133,7 +133,7 @@ def heap_search(fg: FlatGraph, *, costs, switch_cost: float = 0.0, heuristic=Non
                 gn = g[n]
                 if not (ng < gn or (ng == gn and nsw + 1 < seen)):
                     continue
-            elif ng < INF:                             # (as an unreached state's cost were inf)
+            elif ng < INF:                             # as if an unreached state's cost were inf
                 n_reached += 1
             else:
                 continue
@@ -142,8 +142,10 @@ def heap_search(fg: FlatGraph, *, costs, switch_cost: float = 0.0, heuristic=Non
             parent[n] = s
             push(heap, (ng + h[n % half] if h is not None else ng, nsw, n))
     cost = g[goal_state] if goal_state is not None else math.nan
-    return HeapResult(goal_state=goal_state, cost=cost, n_expanded=n_exp, n_reached=n_reached,
-                      closed=np.frombuffer(closed, dtype=bool), parent=parent_arr)
+    closed_np = np.frombuffer(closed, dtype=bool)
+    closed_np.flags.writeable = False
+    return HeapResult(goal_state=goal_state, cost=cost, n_expanded=n_exp, n_reached=n_reached, closed=closed_np,
+                      parent=parent_arr)
 
 
 def _bytes(a: np.ndarray) -> memoryview:
