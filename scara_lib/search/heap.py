@@ -85,10 +85,9 @@ def heap_search(fg: FlatGraph, *, costs, switch_cost: float = 0.0, heuristic=Non
     S, half = fg.allowed.size, fg.Pn
     # plain Python containers and memoryviews: the loop below runs once per state, and indexing
     # them costs less than numpy scalars
-    free = bytearray(_bytes(fg.allowed))
-    goal = bytearray(_bytes(fg.goal))
-    link = bytearray(_bytes(fg.linked)) if fg.linked is not None else None
-    opened = [bytearray(_bytes(row)) for row in fg.open_moves] if fg.open_moves is not None else None
+    free, goal = _byte_copy(fg.allowed), _byte_copy(fg.goal)
+    link = _byte_copy(fg.linked) if fg.linked is not None else None
+    opened = [_byte_copy(row) for row in fg.open_moves] if fg.open_moves is not None else None
     offs = [(j, int(o), float(c)) for j, (o, c) in enumerate(zip(fg.steps, np.asarray(costs, dtype=float)))]
     h = memoryview(np.ascontiguousarray(heuristic, dtype=float).reshape(-1)) if heuristic is not None else None
     INF = math.inf
@@ -148,9 +147,9 @@ def heap_search(fg: FlatGraph, *, costs, switch_cost: float = 0.0, heuristic=Non
                       parent=parent_arr)
 
 
-def _bytes(a: np.ndarray) -> memoryview:
-    """The bytes of a bool array, without a copy when it is contiguous."""
-    return memoryview(np.ascontiguousarray(a)).cast("B")
+def _byte_copy(a: np.ndarray) -> bytearray:
+    """A bool array as a bytearray, one byte a state (one copy: the array's buffer, read directly)."""
+    return bytearray(memoryview(np.ascontiguousarray(a)).cast("B"))
 
 
 def path_of(result: HeapResult) -> list[int]:
