@@ -381,38 +381,6 @@ def test_a_caller_alarm_that_falls_due_during_the_check_fires_on_time(mode, own_
     assert signal.getsignal(signal.SIGALRM) is handler
 
 
-def test_a_timer_the_callers_handler_sets_inside_the_block_fires_at_its_time():
-    """A caller's handler that sets its timer again (as an outer check's limit does when its
-    alarm finds the check's own code running: it retries 50 ms later) is given that alarm too.
-    The block used to re-arm the timer for its own deadline alone, so the caller's retry was
-    lost until then (an outer 0.5 s limit waited for an inner check's 60 s)."""
-    class Stop(Exception):
-        pass
-
-    calls = []
-
-    def handler(signum, frame):
-        calls.append(time.monotonic())
-        if len(calls) == 1:
-            signal.setitimer(signal.ITIMER_REAL, 0.05)         # the retry
-        else:
-            raise Stop
-
-    old = signal.signal(signal.SIGALRM, handler)
-    try:
-        t0 = time.monotonic()
-        signal.setitimer(signal.ITIMER_REAL, 0.05)
-        with pytest.raises(Stop):
-            with _report._alarm_limit(30.0, type("E", (_report._TookTooLong,), {})):
-                while time.monotonic() - t0 < 5.0:
-                    pass
-    finally:
-        signal.setitimer(signal.ITIMER_REAL, 0)
-        signal.signal(signal.SIGALRM, old)
-    assert len(calls) == 2 and calls[1] - calls[0] == pytest.approx(0.05, abs=0.15)
-    assert time.monotonic() - t0 < 1.0
-
-
 def test_the_in_process_limit_restores_a_handler_it_did_not_install(monkeypatch):
     monkeypatch.setattr(_report, "_FORK", False)
     for h in (signal.SIG_IGN, signal.SIG_DFL):

@@ -372,17 +372,8 @@ def _alarm_limit(seconds: float, expired: type):
         if due is not None and t >= due - _EPS:
             # the caller's alarm: its handler runs now, as it would have without this block
             state["c_end"] = due + c_interval if c_interval > 0 else None
-            signal.setitimer(signal.ITIMER_REAL, 0)
-            try:
-                _call_handler(c_handler, signum, frame)
-            finally:
-                # a timer the caller's handler set (an outer check's retry) is the caller's next alarm:
-                # re-armed for this block alone, it would be lost until this block's own deadline
-                delay = signal.setitimer(signal.ITIMER_REAL, 0)[0]
-                if delay > 0:
-                    again = time.monotonic() + delay
-                    state["c_end"] = again if state["c_end"] is None else min(state["c_end"], again)
-                arm()
+            arm()
+            _call_handler(c_handler, signum, frame)
         if t < end - _EPS:
             arm()                               # not this block's deadline yet
             return
